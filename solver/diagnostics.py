@@ -1,0 +1,91 @@
+"""Diagnostics: free-surface heights, probes, energy, density error, wave height, periods.
+
+Surface height is measured as the *water column height*: the particle volume ``m/rho`` in a
+column of the tank divided by the column's plan area. It equals the free-surface height for a
+single-valued surface, ignores isolated spray in proportion to its volume, and needs no
+surface detection. Probes use a hat weight of half-width 2 dx along x, which reproduces a
+uniform lattice exactly.
+"""
+import math
+
+import numpy as np
+
+from .eos import TAIT
+
+
+def pressure_of(eos, rho, rho0, c0, gamma):
+    """EOS (numpy) for reporting."""
+    if eos == TAIT:
+        B = rho0 * c0 * c0 / gamma
+        return B * ((rho / rho0) ** gamma - 1.0)
+    return c0 * c0 * (rho - rho0)
+
+
+def _volumes(sim):
+    return sim.mass / sim._rho
+
+
+def surface_heights(sim, x_edges):
+    """Column height (m) above the floor in each bin [x_edges[k], x_edges[k+1])."""
+    e = np.asarray(x_edges, dtype=float)
+    if e.ndim != 1 or len(e) < 2 or not np.all(np.diff(e) > 0):
+        raise ValueError("x_edges must be an increasing 1-D sequence of at least 2 values")
+    x = sim._x[:, 0]
+    k = np.searchsorted(e, x, side="right") - 1
+    ok = (k >= 0) & (k < len(e) - 1)
+    vol = np.bincount(k[ok], weights=_volumes(sim)[ok], minlength=len(e) - 1)
+    floor = sim.scene.tank_lo[-1]
+    return vol / (np.diff(e) * sim.scene.width) + floor
+
+
+def probe(sim, x, half_width=None):
+    """Column height (m) above the floor at x, hat-weighted over +-half_width (default 2 dx)."""
+    b = 2.0 * sim.scene.dx if half_width is None else float(half_width)
+    u = np.abs(sim._x[:, 0] - float(x))
+    w = np.clip(1.0 - u / b, 0.0, None) / b
+    return float(np.sum(w * _volumes(sim)) / sim.scene.width) + sim.scene.tank_lo[-1]
+
+
+def energy(sim):
+    g = sim.scene.physics.g
+    v2 = np.sum(sim._v ** 2)
+    ke = 0.5 * sim.mass * v2
+    pe = sim.mass * g * np.sum(sim._x[:, -1])
+    return {"kinetic": float(ke), "potential": float(pe), "total": float(ke + pe)}
+
+
+def wave_height(t, eta, period, t_start, t_end=None):
+    """Height H (crest to trough) of the first harmonic at ``period`` in the window
+    [t_start, t_end], trimmed to a whole number of periods: a least-squares fit of
+    a + b cos(wt) + c sin(wt), H = 2 sqrt(b^2 + c^2)."""
+    t = np.asarray(t, float)
+    eta = np.asarray(eta, float)
+    t_end = t[-1] if t_end is None else t_end
+    n_per = math.floor((t_end - t_start) / period)
+    if n_per < 1:
+        raise ValueError(f"the window [{t_start}, {t_end}] s holds no whole period of {period} s")
+    m = (t >= t_start) & (t <= t_start + n_per * period)
+    w = 2 * math.pi / period
+    A = np.stack([np.ones(m.sum()), np.cos(w * t[m]), np.sin(w * t[m])], axis=1)
+    coef, *_ = np.linalg.lstsq(A, eta[m], rcond=None)
+    return 2.0 * math.hypot(coef[1], coef[2])
+
+
+def dominant_period(t, eta):
+    """Mean period from upward zero crossings of eta - mean(eta) (linear interpolation)."""
+    t = np.asarray(t, float)
+    y = np.asarray(eta, float) - np.mean(eta)
+    idx = np.nonzero((y[:-1] < 0) & (y[1:] >= 0))[0]
+    if len(idx) < 2:
+        raise ValueError("fewer than two upward zero crossings: no period can be measured")
+    tc = t[idx] - y[idx] * (t[idx + 1] - t[idx]) / (y[idx + 1] - y[idx])
+    return float(np.mean(np.diff(tc)))
+
+
+def front_position(sim, layer=None):
+    """Dam-break surge front: the largest x of particles within ``layer`` (default 2 dx)
+    of the floor, plus dx/2 (the particle's half-width)."""
+    layer = 2.0 * sim.scene.dx if layer is None else layer
+    z = sim._x[:, -1] - sim.scene.tank_lo[-1]
+    m = z < layer
+    return float(np.max(sim._x[m, 0]) + 0.5 * sim.scene.dx) if m.any() else float("nan")

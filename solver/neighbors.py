@@ -1,0 +1,127 @@
+"""Neighbour search on a cell grid over the scene's bounded domain.
+
+Cells are cubes (squares) of side >= H/2 (H the kernel support), so all neighbours of a
+particle lie within REACH = 2 cells of its own: a 5 x 5 (x 5) block of cells covers (2.5 H)^dim
+instead of the (3 H)^dim of H-sized cells, ~30 % (2-D) and ~40 % (3-D) fewer candidates. Every step the particles are counting-sorted by cell and the
+state arrays are *physically reordered* (``order``), so the neighbour loop reads contiguous
+memory. The 2-D grid is stored as a 3-D grid with one cell across (ny = 1), so one code path
+serves both dimensions. Positions outside the domain are clamped to the border cells, which
+keeps the search correct (only slower) for a particle flung out of the usual domain.
+
+The grid builds Verlet lists of radius H + skin, rebuilt (with the reorder) only when some
+particle has moved more than skin/2 since the last build, so most steps loop over listed
+neighbours only.
+
+The source paper's spatial hash (its eq. 22) serves unbounded domains; our tanks are bounded,
+where a dense grid is faster and needs no hash collisions handling.
+"""
+import numpy as np
+from numba import njit, prange
+
+
+REACH = 2       # neighbour cells on each side
+CELL_FRACTION = 0.5   # cell side over H (at least)
+
+
+@njit(cache=True, inline="always")
+def cell_coords(xi, lo, inv_cell, ncell, dim):
+    ix = int((xi[0] - lo[0]) * inv_cell[0])
+    iz = int((xi[dim - 1] - lo[dim - 1]) * inv_cell[2])
+    iy = 0
+    if dim == 3:
+        iy = int((xi[1] - lo[1]) * inv_cell[1])
+    ix = min(max(ix, 0), ncell[0] - 1)
+    iy = min(max(iy, 0), ncell[1] - 1)
+    iz = min(max(iz, 0), ncell[2] - 1)
+    return ix, iy, iz
+
+
+@njit(cache=True)
+def sort_by_cell(x, lo, inv_cell, ncell, dim, cell_of, cell_start, order):
+    """Counting sort of particles by linear cell id. Fills ``cell_start`` (ncells + 1 offsets)
+    and ``order`` (new position k holds old particle order[k])."""
+    n = x.shape[0]
+    nc = ncell[0] * ncell[1] * ncell[2]
+    cell_start[:] = 0
+    for i in range(n):
+        ix, iy, iz = cell_coords(x[i], lo, inv_cell, ncell, dim)
+        c = ix + ncell[0] * (iy + ncell[1] * iz)
+        cell_of[i] = c
+        cell_start[c + 1] += 1
+    for c in range(nc):
+        cell_start[c + 1] += cell_start[c]
+    # stable scatter: use cell_of as a running cursor copy
+    cursor = cell_start[:-1].copy()
+    for i in range(n):
+        c = cell_of[i]
+        order[cursor[c]] = i
+        cursor[c] += 1
+
+
+@njit(cache=True)
+def permute_rows(a, order, buf):
+    """a[:] = a[order] for a 2-D array, through buffer ``buf`` of the same shape."""
+    nd = a.shape[1]
+    for k in range(order.shape[0]):
+        for d in range(nd):
+            buf[k, d] = a[order[k], d]
+    a[:, :] = buf
+
+
+@njit(cache=True)
+def permute(a, order, buf):
+    """a[:] = a[order] for a 1-D array, through buffer ``buf``."""
+    for k in range(order.shape[0]):
+        buf[k] = a[order[k]]
+    a[:] = buf
+
+
+def grid_shape(lo, hi, H, dim):
+    """Cells per axis ``(nx, ny, nz)`` and inverse cell sizes for a domain [lo, hi] and support H.
+
+    Cell sides are ``extent / n >= CELL_FRACTION * H``; in 2-D ``ny = 1``."""
+    ext = np.asarray(hi, float) - np.asarray(lo, float)
+    n = np.maximum(1, np.floor(ext / (CELL_FRACTION * H)).astype(np.int64))
+    inv = n / ext
+    if dim == 2:
+        return np.array([n[0], 1, n[1]], dtype=np.int64), np.array([inv[0], 1.0, inv[1]])
+    return n.astype(np.int64), inv.astype(np.float64)
+
+
+@njit(cache=True, parallel=True)
+def build_verlet(x, cell_start, lo, inv_cell, ncell, dim, r_list, nbr, nnbr):
+    """Verlet lists: for each particle, the particles within ``r_list`` (= H + skin), from
+    the cell grid. Returns the largest count; when it exceeds ``nbr.shape[1]`` the lists are
+    incomplete and the caller must enlarge ``nbr`` and rebuild."""
+    n = x.shape[0]
+    cap = nbr.shape[1]
+    r2max = r_list * r_list
+    dy_lo = -REACH if dim == 3 else 0
+    dy_hi = REACH if dim == 3 else 0
+    for i in prange(n):
+        cnt = 0
+        cx, cy, cz = cell_coords(x[i], lo, inv_cell, ncell, dim)
+        for ddz in range(-REACH, REACH + 1):
+            kz = cz + ddz
+            if kz < 0 or kz >= ncell[2]:
+                continue
+            for ddy in range(dy_lo, dy_hi + 1):
+                ky = cy + ddy
+                if ky < 0 or ky >= ncell[1]:
+                    continue
+                row = ncell[0] * (ky + ncell[1] * kz)
+                c_lo = max(cx - REACH, 0)
+                c_hi = min(cx + REACH, ncell[0] - 1)
+                for j in range(cell_start[row + c_lo], cell_start[row + c_hi + 1]):
+                    if j == i:
+                        continue
+                    rr = 0.0
+                    for d in range(dim):
+                        t = x[i, d] - x[j, d]
+                        rr += t * t
+                    if rr < r2max:
+                        if cnt < cap:
+                            nbr[i, cnt] = j
+                        cnt += 1
+        nnbr[i] = cnt
+    return nnbr.max()

@@ -1,0 +1,312 @@
+"""Planar walls: an analytic wall contribution to density, pressure and viscosity, plus a
+collision safety net with restitution ``c_R`` applied to the velocity *relative to the wall*.
+
+Why analytic planes rather than layers of wall particles
+--------------------------------------------------------
+Every wall in the paper's scenes (and in a wave flume) is a plane. For a plane, the part of a
+particle's kernel support that lies beyond the wall is a half-space whose integrals depend on
+one number only: the distance ``s`` from the particle to the plane. We treat that half-space as
+the fluid's mirror continuation (density rho_i, pressure continued hydrostatically with the
+wall's effective gravity, velocity of the wall), integrate the SPH sums over it once per
+simulation into 1-D tables, and look them up in the hot loop. Compared with 3 layers of wall
+particles this costs one table lookup per particle and plane instead of ~30-60 extra neighbours,
+gives no gap at the wall (the missing support is filled exactly, so a particle at rest at
+``s = dx/2`` feels the hydrostatic pressure), moves with the wall at no cost (a piston or a
+rotating flap is just a new point and normal each step), and transfers momentum: the wall's
+velocity enters the continuity equation and the artificial viscosity, so fluid in front of a
+wall moving at U is compressed until it moves at U. (Mirror ideas: Takeda et al. 1994; the
+hydrostatic wall pressure follows Adami, Hu & Adams 2012, eq. 27; continuum wall integrals:
+Kulasegaram et al. 2004, Ferrand et al. 2013.)
+
+For a particle at distance ``s`` from a plane with unit normal ``n`` (into the fluid), with the
+wall half-space ``u > 0`` beyond the plane, ``r_n = s + u`` and ``r = |x_i - x'|``:
+
+* ``Lam(s) = int F(r) r_n dV``              (``= -int grad_i W . n dV``)
+* ``Psi(s) = int F(r) r_n^2 dV``,  ``Psit(s) = int F(r) r_t^2 dV`` (one tangential component)
+* ``Theta(s) = int F(r) r_n^2 / (r^2 + 0.01 h^2) dV``
+* ``Gam(s) = int W(r) dV``                  (missing kernel volume, for density summation)
+
+and the wall terms added to particle i are
+
+* continuity:  ``drho_i += -rho_i Lam(s) (v_i - v_w).n``
+* pressure:    ``a_i += (2 p_i / rho_i Lam(s) + G.n Psi(s)) n + Psit(s) (G - (G.n) n)``,
+  with ``G = (a_w.n) n - g``: the mirror region's pressure continues hydrostatically,
+  ``p_w(x') = p_i + rho_i G.(x_i - x')`` (Adami et al. 2012, eq. 27), so a particle beside a
+  vertical wall still feels the full vertical pressure gradient
+* art. visc.:  ``a_i += -alpha c0 h^2 w Theta(s) n`` for ``w = 2 (v_i - v_w).n < 0`` (approaching)
+* summation:   ``rho_i += rho0 Gam(s)``
+
+Where two planes meet (a floor corner) their half-spaces overlap in a quadrant that is counted
+twice; this makes the corner slightly stiffer, within one support radius of the corner.
+"""
+import math
+
+import numpy as np
+from numba import njit
+
+from .kernels import kernel_f, kernel_w
+
+N_TABLE = 257      # samples of each wall table over s in [0, H]
+# columns of the plane array (vectors padded to 3; in 2-D only components 0..1 are used)
+P0, N0, V0, A0, H0, OMEGA, ALPHA, NCOL = 0, 3, 6, 9, 12, 15, 16, 17
+LAM, PSI, THETA, GAM, PSIT = 0, 1, 2, 3, 4
+
+
+@njit(cache=True)
+def _tables(kernel, dim, H, c, h_smooth, dx, nq):
+    # Normal to the wall the half-space is summed over mirror rows u = (m + 1/2) dx, the
+    # mirror image of the fluid lattice, so a particle of a lattice at rest sees exactly the
+    # missing part of its lattice sum (a continuous integral in u misses it by the midpoint
+    # error of the first row: ~1 g of spurious force at the floor of a 0.3 m tank). Along the
+    # wall the integral is continuous (the lattice sum of a smooth kernel along a row equals
+    # it to ~1e-3).
+    tab = np.zeros((5, N_TABLE))
+    dt_ = H / nq
+    for k in range(N_TABLE):
+        s = H * k / (N_TABLE - 1)
+        lam = psi = theta = gam = psit = 0.0
+        m = 0
+        while True:
+            rn = s + (m + 0.5) * dx
+            if rn >= H:
+                break
+            for b in range(nq):
+                if dim == 2:
+                    t = -H + (b + 0.5) * 2.0 * dt_
+                    dv = dx * 2.0 * dt_
+                else:
+                    t = (b + 0.5) * dt_
+                    dv = dx * dt_ * 2.0 * math.pi * t
+                r2 = rn * rn + t * t
+                r = math.sqrt(r2)
+                if r >= H:
+                    continue
+                f = kernel_f(kernel, r, H, c)
+                lam += f * rn * dv
+                psi += f * rn * rn * dv
+                theta += f * rn * rn / (r2 + 0.01 * h_smooth * h_smooth) * dv
+                gam += kernel_w(kernel, r, H, c) * dv
+                # one tangential component squared: t^2 in 2-D, t^2 <cos^2> = t^2/2 in 3-D
+                psit += f * t * t * dv * (1.0 if dim == 2 else 0.5)
+            m += 1
+        tab[LAM, k] = lam
+        tab[PSI, k] = psi
+        tab[THETA, k] = theta
+        tab[GAM, k] = gam
+        tab[PSIT, k] = psit
+    return tab
+
+
+def wall_tables(kernel, dim, H, c, h_smooth, dx, nq=2000):
+    """The five wall integrals sampled on ``N_TABLE`` distances ``s = 0..H`` (rows LAM..GAM)."""
+    return _tables(kernel, dim, H, c, h_smooth, dx, nq)
+
+
+@njit(cache=True, inline="always")
+def table_lookup(tab, row, s, H):
+    if s >= H:
+        return 0.0
+    if s < 0.0:
+        s = 0.0
+    f = s / H * (N_TABLE - 1)
+    k = int(f)
+    if k >= N_TABLE - 1:
+        return tab[row, N_TABLE - 1]
+    w = f - k
+    return (1.0 - w) * tab[row, k] + w * tab[row, k + 1]
+
+
+@njit(cache=True, inline="always")
+def wall_velocity(planes, k, x, dim):
+    """Velocity (3 components, padded) of plane k's material point at x:
+    V + omega e_y x (x - hinge), the rotation being in the x-vertical plane."""
+    zi = dim - 1
+    u0 = planes[k, V0]
+    u1 = planes[k, V0 + 1]
+    u2 = planes[k, V0 + 2]
+    om = planes[k, OMEGA]
+    if om != 0.0:
+        rx = x[0] - planes[k, H0]
+        rz = x[zi] - planes[k, H0 + zi]
+        u0 += om * rz
+        if zi == 1:
+            u1 -= om * rx
+        else:
+            u2 -= om * rx
+    return u0, u1, u2
+
+
+@njit(cache=True, inline="always")
+def wall_accel_n(planes, k, x, dim):
+    """Normal component of plane k's acceleration at x (translation + rotation)."""
+    zi = dim - 1
+    an = 0.0
+    for d in range(dim):
+        an += planes[k, A0 + d] * planes[k, N0 + d]
+    al = planes[k, ALPHA]
+    om = planes[k, OMEGA]
+    if al != 0.0 or om != 0.0:
+        rx = x[0] - planes[k, H0]
+        rz = x[zi] - planes[k, H0 + zi]
+        ax = al * rz - om * om * rx
+        az = -al * rx - om * om * rz
+        an += ax * planes[k, N0] + az * planes[k, N0 + zi]
+    return an
+
+
+@njit(cache=True, inline="always")
+def signed_distance(planes, k, x, dim):
+    s = 0.0
+    for d in range(dim):
+        s += (x[d] - planes[k, P0 + d]) * planes[k, N0 + d]
+    return s
+
+
+@njit(cache=True)
+def collide(x, v, planes, dim, s_min, c_r, mass, dt, impulse_work):
+    """Safety net: push particles closer than ``s_min`` to a plane back to ``s_min`` and reflect
+    the normal velocity *relative to the wall* with restitution ``c_r`` (the paper's section 5.3,
+    made momentum-transferring). Returns the number of collisions; the work the walls did through
+    these impulses is added to ``impulse_work[0]``."""
+    n_hit = 0
+    for i in range(x.shape[0]):
+        for k in range(planes.shape[0]):
+            s = signed_distance(planes, k, x[i], dim)
+            if s < s_min:
+                for d in range(dim):
+                    x[i, d] += (s_min - s) * planes[k, N0 + d]
+                vw = wall_velocity(planes, k, x[i], dim)
+                vn = 0.0
+                for d in range(dim):
+                    vn += (v[i, d] - vw[d]) * planes[k, N0 + d]
+                if vn < 0.0:
+                    dvn = -(1.0 + c_r) * vn
+                    w = 0.0
+                    for d in range(dim):
+                        v[i, d] += dvn * planes[k, N0 + d]
+                        w += dvn * planes[k, N0 + d] * vw[d]
+                    impulse_work[0] += mass * w
+                n_hit += 1
+    return n_hit
+
+
+@njit(cache=True, inline="always")
+def _ghost_sum(sign, r0, r1, r2, dv, kernel, H, kc, vi0, vi1, vi2, w0, w1, w2, rho_i, p_i,
+               G0, G1, G2, acc):
+    """Add ``sign`` times one ghost point's contribution (separation r = x_i - x_ghost, pressure
+    p_i + rho_i G.r) to acc = [drho, a0, a1, a2, gamma]."""
+    g_pn = G0 * r0 + G1 * r1 + G2 * r2
+    rr = r0 * r0 + r1 * r1 + r2 * r2
+    if rr >= H * H:
+        return
+    r = math.sqrt(rr)
+    f = kernel_f(kernel, r, H, kc)
+    vr = (vi0 - w0) * r0 + (vi1 - w1) * r1 + (vi2 - w2) * r2
+    acc[0] -= sign * rho_i * dv * f * vr
+    coef = sign * dv * (2.0 * p_i + rho_i * g_pn) / rho_i * f
+    acc[1] += coef * r0
+    acc[2] += coef * r1
+    acc[3] += coef * r2
+    acc[4] += sign * dv * kernel_w(kernel, r, H, kc)
+
+
+@njit(cache=True, inline="always")
+def _parallel(planes, ka, kb):
+    c = 0.0
+    for d in range(3):
+        c += planes[ka, N0 + d] * planes[kb, N0 + d]
+    return c
+
+
+@njit(cache=True)
+def corner_terms(planes, near, n_near, x, dim, H, dx, kernel, kc, g, vi0, vi1, vi2, rho_i, p_i,
+                 acc):
+    """Inclusion-exclusion where a particle is within H of two or three planes: each plane's
+    half-space term counts the region beyond *both* planes once more than it should, so that
+    region's mirror lattice (ghosts at r = sum_k (s_k + (m_k + 1/2) dx) n_k, discrete along a
+    3-D edge too) is subtracted once, and where three planes meet the region beyond all three
+    is added back. ``near`` holds the indices of the n_near planes within H.
+    acc = [drho, a0, a1, a2, gamma] receives the corrections."""
+    zi = dim - 1
+    for q in range(5):
+        acc[q] = 0.0
+    M = int(H / dx) + 1
+    s = np.zeros(n_near)
+    an = np.zeros(n_near)
+    for a in range(n_near):
+        s[a] = signed_distance(planes, near[a], x, dim)
+        an[a] = wall_accel_n(planes, near[a], x, dim)
+    J = M if dim == 3 else 0
+    for a in range(n_near):
+        for b in range(a + 1, n_near):
+            ka = near[a]
+            kb = near[b]
+            cab = _parallel(planes, ka, kb)
+            if abs(cab) > 0.5:
+                continue          # (anti)parallel walls do not form a corner
+            dv = dx ** dim / math.sqrt(max(1.0 - cab * cab, 1e-12))
+            wa0, wa1, wa2 = wall_velocity(planes, ka, x, dim)
+            wb0, wb1, wb2 = wall_velocity(planes, kb, x, dim)
+            # G = -g + sum (a_w.n) n: hydrostatic continuation of pressure into the ghost region
+            G0 = an[a] * planes[ka, N0] + an[b] * planes[kb, N0]
+            G1 = an[a] * planes[ka, N0 + 1] + an[b] * planes[kb, N0 + 1]
+            G2 = an[a] * planes[ka, N0 + 2] + an[b] * planes[kb, N0 + 2]
+            if zi == 1:
+                G1 += g
+            else:
+                G2 += g
+            # edge direction (3-D): e = na x nb
+            e0 = planes[ka, N0 + 1] * planes[kb, N0 + 2] - planes[ka, N0 + 2] * planes[kb, N0 + 1]
+            e1 = planes[ka, N0 + 2] * planes[kb, N0] - planes[ka, N0] * planes[kb, N0 + 2]
+            e2 = planes[ka, N0] * planes[kb, N0 + 1] - planes[ka, N0 + 1] * planes[kb, N0]
+            en = max(math.sqrt(e0 * e0 + e1 * e1 + e2 * e2), 1e-12)
+            e0 /= en
+            e1 /= en
+            e2 /= en
+            for ma in range(M):
+                ra = s[a] + (ma + 0.5) * dx
+                if ra >= H:
+                    break
+                for mb in range(M):
+                    rb = s[b] + (mb + 0.5) * dx
+                    if rb >= H:
+                        break
+                    for j in range(-J, J + 1):
+                        t = j * dx
+                        r0 = ra * planes[ka, N0] + rb * planes[kb, N0] + t * e0
+                        r1 = ra * planes[ka, N0 + 1] + rb * planes[kb, N0 + 1] + t * e1
+                        r2 = ra * planes[ka, N0 + 2] + rb * planes[kb, N0 + 2] + t * e2
+                        _ghost_sum(-1.0, r0, r1, r2, dv, kernel, H, kc, vi0, vi1, vi2,
+                                   wa0 + wb0, wa1 + wb1, wa2 + wb2, rho_i, p_i, G0, G1, G2, acc)
+    if dim == 3 and n_near >= 3:
+        for a in range(n_near):
+            for b in range(a + 1, n_near):
+                for c in range(b + 1, n_near):
+                    ka = near[a]
+                    kb = near[b]
+                    kc3 = near[c]
+                    if (abs(_parallel(planes, ka, kb)) > 0.5 or abs(_parallel(planes, ka, kc3)) > 0.5
+                            or abs(_parallel(planes, kb, kc3)) > 0.5):
+                        continue
+                    wa0, wa1, wa2 = wall_velocity(planes, ka, x, dim)
+                    wb0, wb1, wb2 = wall_velocity(planes, kb, x, dim)
+                    wc0, wc1, wc2 = wall_velocity(planes, kc3, x, dim)
+                    G0 = an[a] * planes[ka, N0] + an[b] * planes[kb, N0] + an[c] * planes[kc3, N0]
+                    G1 = (an[a] * planes[ka, N0 + 1] + an[b] * planes[kb, N0 + 1]
+                          + an[c] * planes[kc3, N0 + 1])
+                    G2 = (an[a] * planes[ka, N0 + 2] + an[b] * planes[kb, N0 + 2]
+                          + an[c] * planes[kc3, N0 + 2] + g)
+                    for ma in range(M):
+                        ra = s[a] + (ma + 0.5) * dx
+                        for mb in range(M):
+                            rb = s[b] + (mb + 0.5) * dx
+                            for mc in range(M):
+                                rc = s[c] + (mc + 0.5) * dx
+                                r0 = ra * planes[ka, N0] + rb * planes[kb, N0] + rc * planes[kc3, N0]
+                                r1 = (ra * planes[ka, N0 + 1] + rb * planes[kb, N0 + 1]
+                                      + rc * planes[kc3, N0 + 1])
+                                r2 = (ra * planes[ka, N0 + 2] + rb * planes[kb, N0 + 2]
+                                      + rc * planes[kc3, N0 + 2])
+                                _ghost_sum(1.0, r0, r1, r2, dx ** 3, kernel, H, kc,
+                                           vi0, vi1, vi2, wa0 + wb0 + wc0, wa1 + wb1 + wc1,
+                                           wa2 + wb2 + wc2, rho_i, p_i, G0, G1, G2, acc)

@@ -1,0 +1,40 @@
+"""Linear wave theory against the worked examples of physics.md section 4."""
+import math
+
+import pytest
+
+from solver import theory
+
+
+@pytest.mark.parametrize("T,kd,hs", [(0.8, 1.962, 1.664), (1.0, 1.373, 1.299),
+                                     (1.5, 0.805, 0.798), (2.0, 0.579, 0.577)])
+def test_piston_examples(T, kd, hs):
+    k = theory.wavenumber(T, 0.3)
+    assert k * 0.3 == pytest.approx(kd, abs=1e-3)
+    assert theory.biesel_piston(k * 0.3) == pytest.approx(hs, abs=1e-3)
+
+
+def test_dispersion_roundtrip_and_limits():
+    for T in (0.5, 1.0, 3.0):
+        k = theory.wavenumber(T, 0.4)
+        assert theory.period_from_k(k, 0.4) == pytest.approx(T, rel=1e-12)
+    # deep water: w^2 = g k; shallow: c = sqrt(g d)
+    k = theory.wavenumber(0.5, 10.0)
+    assert k == pytest.approx((2 * math.pi / 0.5) ** 2 / 9.81, rel=1e-6)
+    T = 200.0
+    assert 2 * math.pi / T / theory.wavenumber(T, 0.1) == pytest.approx(math.sqrt(9.81 * 0.1), rel=1e-3)
+
+
+def test_flap_below_piston_and_deep_limits():
+    for kd in (0.3, 0.8, 1.4, 3.0):
+        assert theory.biesel_flap(kd) < theory.biesel_piston(kd)
+    assert theory.biesel_piston(20.0) == pytest.approx(2.0, rel=1e-6)
+    # deep-water flap: H/S -> 2 (1 - 1/kd)
+    assert theory.biesel_flap(20.0) == pytest.approx(2 * (1 - 1 / 20.0), rel=1e-6)
+
+
+def test_breaking_limits():
+    # shallow water: McCowan 0.78 d; deep: Miche H/L = 0.142
+    assert theory.breaking_height(20.0, 0.2) == pytest.approx(0.78 * 0.2)
+    L = theory.wavelength(0.6, 5.0)
+    assert theory.breaking_height(0.6, 5.0) == pytest.approx(0.142 * L, rel=1e-3)
