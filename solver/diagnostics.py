@@ -41,9 +41,46 @@ def surface_heights(sim, x_edges):
 def probe(sim, x, half_width=None):
     """Column height (m) above the floor at x, hat-weighted over +-half_width (default 2 dx)."""
     b = 2.0 * sim.scene.dx if half_width is None else float(half_width)
-    u = np.abs(sim._x[:, 0] - float(x))
+    if not b > 0:
+        raise ValueError(f"half_width must be > 0 m, got {half_width!r}")
+    xs = sim._x[:, 0]
+    u = np.abs(xs - float(x))
     w = np.clip(1.0 - u / b, 0.0, None) / b
-    return float(np.sum(w * _volumes(sim)) / sim.scene.width) + sim.scene.tank_lo[-1]
+    # a hat cut by a wall: normalise by the part of it between the walls
+    lo, hi = wall_extent(sim)
+    frac = _hat_mass(hi - x, b) - _hat_mass(lo - x, b)
+    if frac <= 1e-9:
+        raise ValueError(f"probe x={x} lies outside the fluid ({lo:.4g}..{hi:.4g} m)")
+    return float(np.sum(w * _volumes(sim)) / (sim.scene.width * frac)) + sim.scene.tank_lo[-1]
+
+
+def wall_extent(sim, z=None):
+    """(x_lo, x_hi): where the end walls (planes facing +x / -x) cut the height z (default the
+    still-water depth, else mid-tank), at the current time."""
+    sc = sim.scene
+    dim = sim.dim
+    if z is None:
+        z = sc.depth if sc.depth is not None else 0.5 * (sc.tank_lo[-1] + sc.tank_hi[-1])
+    lo, hi = sc.tank_lo[0], sc.tank_hi[0]
+    for k in range(sim._planes.shape[0]):
+        P = sim._planes[k, 0:dim]
+        n = sim._planes[k, 3:3 + dim]
+        if abs(n[0]) < 0.5:
+            continue
+        xw = P[0] - (z - P[dim - 1]) * n[dim - 1] / n[0]
+        if n[0] > 0:
+            lo = max(lo, xw)
+        else:
+            hi = min(hi, xw)
+    return lo, hi
+
+
+def _hat_mass(u, b):
+    """Integral of the unit hat of half-width b from -inf to u."""
+    u = min(max(u, -b), b)
+    if u <= 0:
+        return 0.5 * (1 + u / b) ** 2
+    return 1 - 0.5 * (1 - u / b) ** 2
 
 
 def energy(sim):
@@ -89,3 +126,19 @@ def front_position(sim, layer=None):
     z = sim._x[:, -1] - sim.scene.tank_lo[-1]
     m = z < layer
     return float(np.max(sim._x[m, 0]) + 0.5 * sim.scene.dx) if m.any() else float("nan")
+
+
+def martin_moyce(a_in=None):
+    """Martin & Moyce (1952) surge-front data (n^2 = 2): arrays (T, Z) with T = t sqrt(2 g / a),
+    Z = x / a; ``a_in`` selects the 2.25 or 1.125 inch column (default both)."""
+    import csv
+    import os
+    path = os.path.join(os.path.dirname(__file__), "data", "dam_break_martin_moyce_1952.csv")
+    rows = []
+    with open(path) as f:
+        for row in csv.DictReader(line for line in f if not line.startswith("#")):
+            if a_in is None or float(row["a_in"]) == float(a_in):
+                rows.append((float(row["T"]), float(row["Z"])))
+    rows.sort()
+    T, Z = (np.array(c) for c in zip(*rows))
+    return T, Z

@@ -182,19 +182,18 @@ class Commanded(Motion):
         if dt <= 0:
             return self._x, self._v, self._a
         v_old, x_old = self._v, self._x
-        v = self._target(t)
-        dv_max = self.max_accel * dt
-        v = min(max(v, v_old - dv_max), v_old + dv_max)
-        # brake so the wall can stop inside its stroke: v^2 <= 2 a (distance to the end)
+        a = self.max_accel
+        v = max(-self.max_speed_, min(self.max_speed_, self._target(t)))
+        # brake so the wall stops inside its stroke: the largest speed from which a discrete
+        # constant deceleration a stops within the remaining room
         room_hi = max(self.max_offset_ - x_old, 0.0)
         room_lo = max(self.max_offset_ + x_old, 0.0)
-        v = min(v, math.sqrt(2 * self.max_accel * room_hi))
-        v = max(v, -math.sqrt(2 * self.max_accel * room_lo))
-        v = max(-self.max_speed_, min(self.max_speed_, v))
+        h = 0.5 * a * dt
+        v = min(v, -h + math.sqrt(h * h + 2 * a * room_hi))
+        v = max(v, h - math.sqrt(h * h + 2 * a * room_lo))
+        v = min(max(v, v_old - a * dt), v_old + a * dt)     # acceleration limit last
         x = x_old + 0.5 * (v_old + v) * dt
-        if abs(x) > self.max_offset_:
-            x = math.copysign(self.max_offset_, x)
-            v = 0.0
+        x = max(-self.max_offset_, min(self.max_offset_, x))
         self._a = (v - v_old) / dt
         self._x, self._v, self._t = x, v, t
         return x, v, self._a

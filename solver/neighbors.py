@@ -25,11 +25,15 @@ CELL_FRACTION = 0.5   # cell side over H (at least)
 
 @njit(cache=True, inline="always")
 def cell_coords(xi, lo, inv_cell, ncell, dim):
-    ix = int((xi[0] - lo[0]) * inv_cell[0])
-    iz = int((xi[dim - 1] - lo[dim - 1]) * inv_cell[2])
+    # clamp in floating point first: int() of a NaN or huge value is undefined
+    fx = min(max((xi[0] - lo[0]) * inv_cell[0], 0.0), ncell[0] - 0.5)
+    fz = min(max((xi[dim - 1] - lo[dim - 1]) * inv_cell[2], 0.0), ncell[2] - 0.5)
+    ix = int(fx) if fx == fx else 0
+    iz = int(fz) if fz == fz else 0
     iy = 0
     if dim == 3:
-        iy = int((xi[1] - lo[1]) * inv_cell[1])
+        fy = min(max((xi[1] - lo[1]) * inv_cell[1], 0.0), ncell[1] - 0.5)
+        iy = int(fy) if fy == fy else 0
     ix = min(max(ix, 0), ncell[0] - 1)
     iy = min(max(iy, 0), ncell[1] - 1)
     iz = min(max(iz, 0), ncell[2] - 1)

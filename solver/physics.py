@@ -98,7 +98,7 @@ def density_rate(x, v, rho, nbr, nnbr, dim, kernel, kc, prm, planes, tabs, drho_
         n_near = 0
         for k in range(nplanes):
             s = signed_distance(planes, k, x[i], dim)
-            if s >= H:
+            if not (s < H):      # (also skips NaN)
                 continue
             n_near += 1
             w0, w1, w2 = wall_velocity(planes, k, x[i], dim)
@@ -108,7 +108,8 @@ def density_rate(x, v, rho, nbr, nnbr, dim, kernel, kc, prm, planes, tabs, drho_
             dr -= rhoi * table_lookup(tabs, LAM, s, H) * vn
         if n_near >= 2:
             acc = np.zeros(5)
-            corner_terms(planes, _near_planes(planes, x[i], dim, H), n_near, x[i], dim, H,
+            near = _near_planes(planes, x[i], dim, H)
+            corner_terms(planes, near, near.shape[0], x[i], dim, H,
                          prm[P_DX], kernel, kc, g, vi0, vi1, vi2, rhoi, 0.0, acc)
             dr += acc[0]
         drho_out[i] = dr
@@ -181,7 +182,7 @@ def forces(x, v, rho, p, nbr, nnbr, dim, kernel, kc, prm, planes, tabs, a_out, w
         n_near = 0
         for k in range(nplanes):
             s = signed_distance(planes, k, x[i], dim)
-            if s >= H:
+            if not (s < H):      # (also skips NaN)
                 continue
             n_near += 1
             w0, w1, w2 = wall_velocity(planes, k, x[i], dim)
@@ -205,7 +206,8 @@ def forces(x, v, rho, p, nbr, nnbr, dim, kernel, kc, prm, planes, tabs, a_out, w
             pw += m * an * (planes[k, N0] * w0 + planes[k, N0 + 1] * w1 + planes[k, N0 + 2] * w2)
         if n_near >= 2:
             acc = np.zeros(5)
-            corner_terms(planes, _near_planes(planes, x[i], dim, H), n_near, x[i], dim, H,
+            near = _near_planes(planes, x[i], dim, H)
+            corner_terms(planes, near, near.shape[0], x[i], dim, H,
                          prm[P_DX], kernel, kc, g, vi0, vi1, vi2, rhoi, p[i], acc)
             ax += acc[1]
             ay += acc[2]
@@ -245,7 +247,8 @@ def density_summation(x, nbr, nnbr, dim, kernel, kc, prm, planes, tabs, rho_out)
                 n_near += 1
         if n_near >= 2:
             corr = np.zeros(5)
-            corner_terms(planes, _near_planes(planes, x[i], dim, H), n_near, x[i], dim, H,
+            near = _near_planes(planes, x[i], dim, H)
+            corner_terms(planes, near, near.shape[0], x[i], dim, H,
                          prm[P_DX], kernel, kc, 0.0, 0.0, 0.0, 0.0, rho0, 0.0, corr)
             acc += rho0 * corr[4]
         rho_out[i] = acc

@@ -94,7 +94,7 @@ class Physics:
     delta: float = 0.1
     density: str = "continuity"
     c_R: float = 0.5
-    cfl: float = 0.25
+    cfl: float = 0.4
 
     def validate(self):
         _check_range("rho0", self.rho0, 0, lo_open=True)

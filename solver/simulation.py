@@ -334,9 +334,10 @@ class Simulation:
         """Free-surface height above the floor (m) in each x bin (width-averaged in 3-D)."""
         return diagnostics.surface_heights(self, x_edges)
 
-    def probe(self, x):
-        """Free-surface height above the floor (m) at position x."""
-        return diagnostics.probe(self, x)
+    def probe(self, x, half_width=None):
+        """Free-surface height above the floor (m) at position x (hat-weighted over
+        +-half_width, default 2 dx)."""
+        return diagnostics.probe(self, x, half_width)
 
     def energy(self):
         """dict: kinetic, potential (relative to z = 0) and total mechanical energy (J; J/m in 2-D)."""

@@ -104,7 +104,7 @@ def wall_tables(kernel, dim, H, c, h_smooth, dx, nq=2000):
 
 @njit(cache=True, inline="always")
 def table_lookup(tab, row, s, H):
-    if s >= H:
+    if not (s < H):          # beyond the support, or NaN (never index with a NaN)
         return 0.0
     if s < 0.0:
         s = 0.0

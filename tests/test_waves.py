@@ -1,0 +1,63 @@
+"""Waves: standing-wave period (physics.md section 3) and wavemaker heights against Biesel
+(section 4)."""
+import math
+
+import numpy as np
+import pytest
+
+from solver import Simulation, scenes, theory
+from solver.diagnostics import dominant_period, wave_height
+
+
+def test_standing_wave_period():
+    sc = scenes.standing_wave(dim=2, depth=0.5, length=1.0, amplitude=0.02)
+    sim = Simulation(sc)
+    T = theory.standing_wave_period(1.0, 0.5)
+    t, eta = [], []
+    while sim.time < 3.2 * T:
+        sim.advance(T / 50)
+        t.append(sim.time)
+        eta.append(sim.probe(0.0) - 0.5)
+    assert dominant_period(t, eta) == pytest.approx(T, rel=0.02)
+
+
+def flume_height(paddle, period, d, dx, stroke_height_ratio=0.08, n_periods=7, probe_depths=3.0):
+    """Run a sine flume; return (measured H at the probe, Biesel H)."""
+    S = theory.stroke_for_height(paddle, stroke_height_ratio * d, period, d)
+    lam = theory.wavelength(period, d)
+    length = probe_depths * d + 0.5 * lam + lam
+    sc = scenes.wave_machine(dim=2, dx=dx, depth=d, length=length, paddle=paddle, period=period,
+                             stroke=S, absorber_length=lam, probes=(probe_depths * d,))
+    sim = Simulation(sc)
+    xp = sc.probes[0]
+    t, eta = [], []
+    while sim.time < n_periods * period:
+        sim.advance(period / 40)
+        t.append(sim.time)
+        eta.append(sim.probe(xp) - d)
+    # window: after the front (group velocity) and the one-period ramp, three periods long
+    t0 = xp / theory.group_velocity(period, d) + 2 * period
+    return wave_height(t, eta, period, t0, t0 + 3 * period), sc.meta["biesel_height"]
+
+
+# kd ~ 1.4 (T = 1.0 s) and kd ~ 0.8 (T = 1.5 s) in 0.3 m of water
+CASES = [("piston", 1.0), ("piston", 1.5), ("flap", 1.0), ("flap", 1.5)]
+
+
+@pytest.mark.parametrize("paddle,period", CASES)
+def test_biesel_coarse(paddle, period):
+    """CI resolution: d/dx = 20 (H/dx ~ 1.7): within 10 % of Biesel."""
+    H, Hb = flume_height(paddle, period, 0.3, 0.015)
+    assert H == pytest.approx(Hb, rel=0.10)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("paddle,period", CASES)
+def test_biesel_fine(paddle, period):
+    """The acceptance resolution: H/dx >= 5 (d/dx = 60), within 10 % of Biesel."""
+    d = 0.3
+    dx = d / 60
+    assert 0.08 * d / dx >= 4.8
+    H, Hb = flume_height(paddle, period, d, dx)
+    assert H / dx >= 4.5
+    assert H == pytest.approx(Hb, rel=0.10)
