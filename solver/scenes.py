@@ -68,7 +68,7 @@ def hydrostatic_tank(dim=2, dx=None, depth=0.3, length=0.6, width=0.2, physics=N
     flo = (0.0,) * dim
     fhi = (length, depth) if dim == 2 else (length, width, depth)
     return Scene("hydrostatic_tank", dim, dx, (0.0,) * dim, hi, (FluidBlock(flo, fhi),),
-                 _box_planes(dim, length, width), _physics(physics, alpha=0.02, delta=0.1),
+                 _box_planes(dim, length, width), _physics(physics, alpha=0.05, delta=0.1),
                  depth=depth, v_ref=math.sqrt(G * depth),
                  meta=dict(depth=depth, length=length, width=width))
 
@@ -185,7 +185,7 @@ def double_dam_break(dim=2, dx=None, column_width=None, column_height=None, tank
 def wave_machine(dim=2, dx=None, depth=None, length=None, paddle="piston", period=None,
                  stroke=None, absorber=True, absorber_length=None, width=None,
                  motion="sine", max_speed=None, max_accel=None, probes=None, ramp=None,
-                 tank_height=None, physics=None):
+                 tank_height=None, absorber_sigma=None, physics=None):
     """A wave flume: a paddle at x = 0 (a piston translating along x, or a flap hinged on the
     floor), a far wall at x = length, and optionally an absorbing zone in front of the far wall.
 
@@ -193,7 +193,8 @@ def wave_machine(dim=2, dx=None, depth=None, length=None, paddle="piston", perio
     level, ramped up over ``ramp`` s, default one period) or "commanded" (the wall follows
     velocity commands, ``Simulation.command_wall``, within +-stroke/2, ``max_speed`` and
     ``max_accel``; what the environments use). absorber_length: default one wavelength (capped
-    at half the flume). probes: x positions (m), default 2, 3 and 4 depths from the paddle.
+    at half the flume); absorber_sigma: its peak damping rate (1/s), default 2 omega (5 omega reflected ~10 %).
+    probes: x positions (m), default 2, 3 and 4 depths from the paddle.
 
     2-D default: depth 0.3 m, length 4 m, T = 1 s (kd = 1.37), S = 0.02 m (H = 0.026 m by Biesel),
     dx = depth/20. 3-D default: the paper's wave machine -- 0.8 x 0.3 m tank with 0.15 m of
@@ -231,7 +232,11 @@ def wave_machine(dim=2, dx=None, depth=None, length=None, paddle="piston", perio
     if absorber:
         La = min(lam, 0.5 * L) if absorber_length is None else absorber_length
         _check_range("absorber_length", La, 0, 0.75 * L, lo_open=True)
-        ab = Absorber(L - La, L, sigma_max=8.0 * math.sqrt(G / d))
+        # too strong a zone reflects like a wall: sigma_max ~ 2 omega damps a wave within the
+        # zone while the quadratic ramp keeps the reflection at its start small
+        sig = 2.0 * 2 * math.pi / T if absorber_sigma is None else absorber_sigma
+        _check_range("absorber_sigma", sig, 0)
+        ab = Absorber(L - La, L, sigma_max=sig)
     else:
         La, ab = 0.0, None
     probes = (2 * d, 3 * d, 4 * d) if probes is None else tuple(float(p) for p in probes)

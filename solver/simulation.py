@@ -347,28 +347,45 @@ class Simulation:
         """max |rho/rho0 - 1| over the particles."""
         return float(np.max(np.abs(self._rho / self.scene.physics.rho0 - 1.0)))
 
-    # ---------------------------------------------------------------- I/O
+    # ---------------------------------------------------------------- snapshots and I/O
+    def snapshot(self):
+        """A copy of everything that evolves (arrays, clocks, wall motion state); ``restore``
+        puts it back exactly. Cheap: what the environments' reset uses."""
+        snap = {k: getattr(self, k).copy() for k in self._ARRAYS + self._LISTS}
+        snap.update({k: getattr(self, k) for k in self._SCALARS})
+        snap["motions"] = [pl.motion.__dict__.copy() for pl in self.scene.planes]
+        return snap
+
+    def restore(self, snap):
+        for k in self._ARRAYS:
+            getattr(self, k)[...] = snap[k]
+        for k in self._LISTS:          # neighbour lists (their capacity may differ)
+            setattr(self, k, snap[k].copy())
+        for k in self._SCALARS:
+            setattr(self, k, snap[k])
+        for pl, d in zip(self.scene.planes, snap["motions"]):
+            pl.motion.__dict__.update(d)
+
     _ARRAYS = ("_x", "_v", "_rho", "_drho", "_a", "_p", "_pid", "_stats", "_planes", "_x_ref")
+    _LISTS = ("_nbr", "_nnbr", "_cell_start")
     _SCALARS = ("time", "n_steps", "dt", "wall_work", "absorbed", "collisions")
 
     def save(self, path):
         """Write the full state (and the scene, pickled) to ``path`` (.npz); ``load`` restores it
         exactly, so a loaded run continues bit for bit."""
-        motions = [pl.motion.__dict__.copy() for pl in self.scene.planes]
-        arrays = {k: getattr(self, k) for k in self._ARRAYS}
-        scal = {k: getattr(self, k) for k in self._SCALARS}
-        blob = pickle.dumps({"scene": self.scene, "scalars": scal, "motions": motions})
+        snap = self.snapshot()
+        arrays = {k: snap.pop(k) for k in self._ARRAYS + self._LISTS}
+        blob = pickle.dumps({"scene": self.scene, "snap": snap})
         np.savez(path, blob=np.frombuffer(blob, dtype=np.uint8), **arrays)
 
     @classmethod
     def load(cls, path, threads=None):
+        """Restore a simulation written by ``save`` (the scene is unpickled: load trusted files
+        only)."""
         with np.load(path, allow_pickle=False) as f:
             meta = pickle.loads(f["blob"].tobytes())
-            sim = cls(meta["scene"], threads=threads)
-            for k in cls._ARRAYS:
-                getattr(sim, k)[...] = f[k]
-        for k, val in meta["scalars"].items():
-            setattr(sim, k, val)
-        for pl, d in zip(sim.scene.planes, meta["motions"]):
-            pl.motion.__dict__.update(d)
+            snap = meta["snap"]
+            snap.update({k: f[k] for k in cls._ARRAYS + cls._LISTS})
+        sim = cls(meta["scene"], threads=threads)
+        sim.restore(snap)
         return sim

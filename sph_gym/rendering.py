@@ -1,0 +1,63 @@
+"""Rendering for the flume environments: a fast rgb_array rasteriser (particles coloured by
+speed, walls, the probe region, the target wave) and a human window (pygame, imported lazily)."""
+import numpy as np
+
+from solver.render import Rasterizer, render_simulation
+
+
+class FlumeRenderer:
+    """Draws a flume environment's simulation. ``width`` in pixels."""
+
+    def __init__(self, sim, width=480):
+        sc = sim.scene
+        self.rast = Rasterizer(sc.tank_lo[0], sc.tank_hi[0], sc.tank_lo[-1],
+                               min(sc.tank_hi[-1], 2.0 * (sc.depth or sc.tank_hi[-1])), width)
+        self.window = None
+        self.clock = None
+
+    def rgb(self, sim, probe_x=None, target=None):
+        """``target``: optional (x, eta) of the target wave to overlay (m)."""
+        img = render_simulation(sim, rast=self.rast)
+        r = self.rast
+        d = sim.scene.depth or 0.0
+        if probe_x is not None:
+            lo, hi = probe_x
+            i0, _ = r.to_px(lo, 0.0)
+            i1, _ = r.to_px(hi, 0.0)
+            band = img[:, max(i0, 0):min(i1 + 1, r.width)]
+            band[...] = (0.85 * band + 0.15 * np.array([255, 200, 0])).astype(np.uint8)
+        # still-water level, dotted
+        i = np.arange(0, r.width, 6)
+        _, j = r.to_px(np.zeros(1), np.array([d]))
+        img[np.clip(j[0], 0, r.height - 1), i] = (90, 90, 90)
+        if target is not None:
+            xs, eta = target
+            ii, jj = r.to_px(xs, d + eta)
+            ok = (ii >= 0) & (ii < r.width) & (jj >= 0) & (jj < r.height)
+            img[jj[ok], ii[ok]] = (200, 30, 30)
+        return img
+
+    def show(self, frame, fps):
+        try:
+            import pygame
+        except ImportError as e:
+            raise ImportError('render_mode="human" needs pygame: pip install "sph-gym[human]" '
+                              '(or pip install pygame)') from e
+        if self.window is None:
+            pygame.init()
+            pygame.display.init()
+            self.window = pygame.display.set_mode((frame.shape[1], frame.shape[0]))
+            pygame.display.set_caption("sph-gym")
+            self.clock = pygame.time.Clock()
+        surf = pygame.surfarray.make_surface(np.transpose(frame, (1, 0, 2)))
+        self.window.blit(surf, (0, 0))
+        pygame.event.pump()
+        pygame.display.flip()
+        self.clock.tick(fps)
+
+    def close(self):
+        if self.window is not None:
+            import pygame
+            pygame.display.quit()
+            pygame.quit()
+            self.window = None
