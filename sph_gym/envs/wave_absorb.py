@@ -1,0 +1,146 @@
+"""WaveAbsorb-v0: take the energy out of a disturbed tank with the wall."""
+import math
+
+import numpy as np
+
+from solver.scene import _check_range
+
+from .flume import G, FlumeEnv
+
+DISTURBANCES = ("slosh", "hump")
+
+
+class WaveAbsorbEnv(FlumeEnv):
+    """
+    ## Description
+    A closed 2-D SPH tank (depth ``depth``, length ``length``, no absorbing zone) whose wall
+    at x = 0 is an active absorber driven by the agent. Each episode starts disturbed and the
+    agent must take the wave energy out through the wall. Doing nothing leaves the waves
+    sloshing (SPH's numerical viscosity damps them only slowly); the classic linear absorber,
+    wall velocity ``U = -sqrt(g/d) eta_wall`` (moving with the shallow-water particle velocity
+    of a wave arriving at the wall; ``agents.baselines.LinearAbsorber``), removes most of it.
+
+    ## Action Space
+    As WaveMachine-v0: ``Box(-1, 1, (1,), float32)``, the wall velocity command as a fraction
+    of ``max_speed``, ramped over the control interval, within ``max_accel`` and
+    +-``max_stroke``; clipped; NaN/inf or a wrong shape raise ValueError.
+
+    ## Observation Space
+    ``Box(float32)`` of ``n_bins + 3`` values: the ``n_bins`` surface elevations eta/d (in
+    [-1, 3]), wall position / max_stroke and velocity / max_speed (in [-1, 1]), and the surface
+    energy over the initial disturbance energy (in [0, 4]).
+
+    ## Rewards
+    ``r = -E_s / E_0``: the surface (potential) energy ``E_s = rho g / 2 * sum(eta^2 dx) * width``
+    of the height field, over the energy ``E_0`` put in by the disturbance. A standing wave
+    trades E_s against kinetic energy, so undisturbed sloshing averages about -1/2 per step and
+    a calm tank 0. Clipped to [-4, 0].
+
+    ## Starting State
+    The settled still tank (cached), then a disturbance drawn from ``self.np_random`` and
+    imposed as the linear-theory velocity field (the surface is flat at t = 0 and rises):
+    * ``"slosh"``: one sloshing mode n ~ U{1, 2, 3} of amplitude ~ U(amplitude_range) x depth;
+    * ``"hump"``: a Gaussian hump of random amplitude and centre (in [0.3, 0.9] length, width
+      ~ depth), decomposed on the first 8 sloshing modes, each started with the velocity field
+      that raises it to its share of the hump.
+    ``reset(options={"mode": n, "amplitude": a, "centre": x})`` fixes the draw.
+
+    ## Episode End
+    ``truncated`` after ``episode_seconds`` (default 10 s); never ``terminated``. Solver failures
+    raise ``solver.SimulationError``.
+
+    ## Arguments
+    The flume base's (``dim``, ``dx``, ``depth`` (0.3 m), ``length`` (default 4 x depth),
+    ``control_dt``, ``episode_seconds``, ``n_bins``, ``preset``, ``max_stroke`` (0.05 m),
+    ``max_speed`` (0.3 m/s), ``max_accel`` (3 m/s^2), ``cache_dir``, ``threads``), plus
+    ``disturbance`` ("slosh" or "hump") and ``amplitude_range`` (fraction of depth,
+    default (0.03, 0.08), at most 0.15).
+
+    ``info``: ``sim_time``, ``wall_position``, ``wall_velocity``, ``surface_energy`` (J per m
+    of span in 2-D), ``initial_energy``, ``substeps``, ``max_density_error``.
+    """
+
+    def __init__(self, render_mode=None, *, disturbance="slosh", amplitude_range=(0.03, 0.08),
+                 depth=0.3, length=None, **kwargs):
+        if disturbance not in DISTURBANCES:
+            raise ValueError(f"disturbance must be one of {DISTURBANCES}, got {disturbance!r}")
+        ar = tuple(float(a) for a in amplitude_range)
+        if len(ar) != 2 or not (0 < ar[0] <= ar[1] <= 0.15):
+            raise ValueError(f"amplitude_range must be (a_min, a_max) with 0 < a_min <= a_max <= 0.15 "
+                             f"(fractions of depth), got {amplitude_range!r}")
+        _check_range("depth", depth, 0.02, 5.0)
+        length = 4.0 * depth if length is None else length
+        self.disturbance, self.amplitude_range = disturbance, ar
+        super().__init__(render_mode, depth=depth, length=length, absorber=False,
+                         reference_period=2.0 * length / math.sqrt(G * depth), **kwargs)
+        self.e0 = 1.0
+        self._e_s = 0.0
+
+    # ----------------------------------------------------------------- disturbance
+    def _mode_velocity(self, x, z, n, amp):
+        """Linear standing-wave mode n with eta = amp cos(k x) sin(w t): its velocity at t = 0."""
+        L, d = self.length, self.depth
+        k = n * math.pi / L
+        w = math.sqrt(G * k * math.tanh(k * d))
+        A = amp * w / (k * math.sinh(k * d))
+        return -A * k * np.sin(k * x) * np.cosh(k * z), A * k * np.cos(k * x) * np.sinh(k * z)
+
+    def _reset_task(self, options):
+        rng = self.np_random
+        x = self.sim._x[:, 0]
+        z = self.sim._x[:, -1]
+        d, L = self.depth, self.length
+        amp = options.get("amplitude")
+        amp = float(rng.uniform(*self.amplitude_range)) * d if amp is None else float(amp)
+        u = np.zeros_like(x)
+        w = np.zeros_like(x)
+        if self.disturbance == "slosh":
+            n = options.get("mode")
+            n = int(rng.integers(1, 4)) if n is None else int(n)
+            if n < 1:
+                raise ValueError(f"options mode must be >= 1, got {n}")
+            u, w = self._mode_velocity(x, z, n, amp)
+            self._disturbance_info = {"mode": n, "amplitude": amp}
+        else:
+            xc = options.get("centre")
+            xc = float(rng.uniform(0.3, 0.9)) * L if xc is None else float(xc)
+            xs = np.linspace(0, L, 400)
+            hump = amp * np.exp(-((xs - xc) / d) ** 2)
+            for n in range(1, 9):
+                a_n = 2.0 / L * np.trapezoid(hump * np.cos(n * math.pi * xs / L), xs)
+                du, dw = self._mode_velocity(x, z, n, a_n)
+                u += du
+                w += dw
+            self._disturbance_info = {"centre": xc, "amplitude": amp}
+        self.sim._v[:, 0] = u
+        self.sim._v[:, -1] = w
+        if self.dim == 3:
+            self.sim._v[:, 1] = 0.0
+        self.e0 = max(0.5 * self.sim.mass * float(np.sum(u * u + w * w)), 1e-12)
+        self._e_s = self._surface_energy()
+
+    def _surface_energy(self):
+        eta = self.heights()
+        dxb = self.length / self.n_bins
+        return 0.5 * 1000.0 * G * float(np.sum(eta * eta)) * dxb * self.scene.width
+
+    def _after_step(self):
+        self._e_s = self._surface_energy()
+
+    def _reward(self, a):
+        return -min(self._e_s / self.e0, 4.0)
+
+    def _task_bounds(self):
+        return np.array([0.0]), np.array([4.0])
+
+    def _task_obs(self):
+        return np.array([min(self._e_s / self.e0, 4.0)])
+
+    def _task_info(self):
+        return {"surface_energy": self._e_s, "initial_energy": self.e0,
+                **getattr(self, "_disturbance_info", {})}
+
+    def wall_elevation(self):
+        """Surface elevation (m) next to the wall, where the linear absorber measures it."""
+        xw, _ = self.wall()
+        return self.sim.probe(xw + 2 * self.sim.scene.dx) - self.depth
