@@ -26,16 +26,29 @@ def _volumes(sim):
 
 
 def surface_heights(sim, x_edges):
-    """Column height (m) above the floor in each bin [x_edges[k], x_edges[k+1])."""
+    """Column height (m) above the floor in each bin [x_edges[k], x_edges[k+1]): the particle
+    volume under a hat weight centred on the bin, of half-width max(bin width, 2 dx), divided
+    by the hat's area between the walls. The hat keeps a particle crossing a bin edge from
+    jumping the height by a particle's volume (at dx = d/10 that jump is ~8 % of the depth for
+    bins ~dx wide)."""
     e = np.asarray(x_edges, dtype=float)
     if e.ndim != 1 or len(e) < 2 or not np.all(np.diff(e) > 0):
         raise ValueError("x_edges must be an increasing 1-D sequence of at least 2 values")
-    x = sim._x[:, 0]
-    k = np.searchsorted(e, x, side="right") - 1
-    ok = (k >= 0) & (k < len(e) - 1)
-    vol = np.bincount(k[ok], weights=_volumes(sim)[ok], minlength=len(e) - 1)
-    floor = sim.scene.tank_lo[-1]
-    return vol / (np.diff(e) * sim.scene.width) + floor
+    centres = 0.5 * (e[1:] + e[:-1])
+    b = np.maximum(np.diff(e), 2.0 * sim.scene.dx)
+    xs = sim._x[:, 0]
+    vol = _volumes(sim)
+    lo, hi = wall_extent(sim)
+    out = np.empty(len(centres))
+    # chunk over bins to bound memory (N x bins weights)
+    for k0 in range(0, len(centres), 64):
+        c = centres[k0:k0 + 64, None]
+        bb = b[k0:k0 + 64, None]
+        w = np.clip(1.0 - np.abs(xs[None, :] - c) / bb, 0.0, None) / bb
+        frac = np.array([_hat_mass(hi - ci, bi) - _hat_mass(lo - ci, bi)
+                         for ci, bi in zip(c[:, 0], bb[:, 0])])
+        out[k0:k0 + 64] = (w @ vol) / (sim.scene.width * np.maximum(frac, 1e-9))
+    return out + sim.scene.tank_lo[-1]
 
 
 def probe(sim, x, half_width=None):

@@ -98,11 +98,17 @@ class FlumeEnv(gym.Env):
             max_speed=max_speed / lever, max_accel=max_accel / lever, physics=pre["physics"],
             probes=())
         self.sim = Simulation(self.scene, threads=threads)
+        # seconds of the first force evaluation: compile time, or ~0.1 s from Numba's cache
+        self.first_call_seconds = self.sim.first_call_seconds
         self._cache_dir = default_cache_dir() if cache_dir is None else cache_dir
         self._t0 = self._settle(float(settle_seconds))
         self._settled = self.sim.snapshot()
         self.x_edges = np.linspace(0.0, self.length, n_bins + 1)
         self.x_centres = 0.5 * (self.x_edges[1:] + self.x_edges[:-1])
+        # still-water level of the settled tank per bin: the weakly compressible fluid sits a
+        # little lower than the nominal depth, and eta is measured from where it settled
+        self._level = self.sim.surface_heights(self.x_edges)
+        self._level_probe = {}
         self._renderer = None
         self.action_space = gym.spaces.Box(-1.0, 1.0, shape=(1,), dtype=np.float32)
         n_task = len(self._task_bounds()[0])
@@ -113,6 +119,11 @@ class FlumeEnv(gym.Env):
                                                 dtype=np.float32)
         self._last_action = 0.0
         self._substeps = 0
+
+    def numba_threads(self):
+        """Numba threads this process uses (1 in vector-env workers unless ``threads`` is set)."""
+        import numba
+        return numba.get_num_threads()
 
     # ----------------------------------------------------------------- timing
     @property
@@ -204,8 +215,18 @@ class FlumeEnv(gym.Env):
         return [pl.name for pl in self.scene.planes].index("paddle")
 
     def heights(self):
-        """Surface elevation eta (m) in the n_bins bins of x_edges."""
-        return self.sim.surface_heights(self.x_edges) - self.depth
+        """Surface elevation eta (m) in the n_bins bins of x_edges, from the settled level."""
+        return self.sim.surface_heights(self.x_edges) - self._level
+
+    def elevation(self, x):
+        """Surface elevation eta (m) at x, from the settled level there."""
+        key = round(float(x), 9)
+        if key not in self._level_probe:
+            snap = self.sim.snapshot()
+            self.sim.restore(self._settled)
+            self._level_probe[key] = self.sim.probe(x)
+            self.sim.restore(snap)
+        return self.sim.probe(x) - self._level_probe[key]
 
     def _obs(self):
         eta = self.heights() / self.depth

@@ -142,5 +142,4 @@ class WaveAbsorbEnv(FlumeEnv):
 
     def wall_elevation(self):
         """Surface elevation (m) next to the wall, where the linear absorber measures it."""
-        xw, _ = self.wall()
-        return self.sim.probe(xw + 2 * self.sim.scene.dx) - self.depth
+        return self.elevation(2 * self.sim.scene.dx)

@@ -7,6 +7,8 @@ from solver import theory
 
 from .flume import FlumeEnv
 
+REWARD_WINDOW_PERIODS = 2.0   # fit window; one period let a 1.6x-period wave score -0.24
+
 
 class WaveMachineEnv(FlumeEnv):
     """
@@ -36,7 +38,7 @@ class WaveMachineEnv(FlumeEnv):
       sin(2 pi t / T*), cos(2 pi t / T*) -- a clock the policy can lock onto.
 
     ## Rewards
-    After each control interval the probe elevation eta_p(t) over the last T* seconds is fitted
+    After each control interval the probe elevation eta_p(t) over the last 2 T* seconds is fitted
     with a regular wave of the target period, ``c + a cos(w* t) + b sin(w* t)``, giving the
     measured height ``H = 2 sqrt(a^2 + b^2)`` and the residual rms ``e`` (energy at other
     frequencies). The reward is
@@ -128,15 +130,15 @@ class WaveMachineEnv(FlumeEnv):
         self.target_period = float(self.np_random.uniform(*self.period_range)) if T is None else float(T)
         if not (self.target_height > 0 and self.target_period > 0):
             raise ValueError("options height and period must be > 0")
-        self._probe = [(self.time, self.sim.probe(self.probe_x) - self.depth)]
+        self._probe = [(self.time, self.elevation(self.probe_x))]
 
     def _after_step(self):
-        self._probe.append((self.time, self.sim.probe(self.probe_x) - self.depth))
+        self._probe.append((self.time, self.elevation(self.probe_x)))
 
     def measured_wave(self):
-        """(H, residual rms) of the probe signal over the last target period (m)."""
+        """(H, residual rms) of the probe signal over the last two target periods (m)."""
         T = self.target_period
-        n = max(4, int(round(T / self.dt)) + 1)
+        n = max(4, int(round(REWARD_WINDOW_PERIODS * T / self.dt)) + 1)
         pts = np.array(self._probe[-n:])
         if len(pts) < 4:
             return 0.0, 0.0

@@ -1,0 +1,173 @@
+"""The Gymnasium environments: API conformance, determinism, vector envs, baselines."""
+import subprocess
+import sys
+import warnings
+
+import gymnasium as gym
+import numba
+import numpy as np
+import pytest
+
+import sph_gym
+from agents.baselines import BieselSine, LinearAbsorber, Zero, rollout
+
+IDS = list(sph_gym.ENV_IDS)
+
+
+@pytest.mark.parametrize("env_id", IDS)
+def test_gymnasium_check_env(env_id):
+    from gymnasium.utils.env_checker import check_env
+    env = gym.make(env_id)
+    with warnings.catch_warnings(record=True) as w:
+        warnings.simplefilter("always")
+        check_env(env.unwrapped, skip_render_check=True)
+    msgs = [str(x.message) for x in w if "sph_gym" in str(x.filename) or "gymnasium" in str(x.filename)]
+    assert not msgs, msgs
+
+
+@pytest.mark.parametrize("env_id", IDS)
+def test_sb3_check_env(env_id):
+    pytest.importorskip("stable_baselines3")
+    from stable_baselines3.common.env_checker import check_env
+    env = gym.make(env_id)
+    with warnings.catch_warnings(record=True) as w:
+        warnings.simplefilter("always")
+        check_env(env.unwrapped, warn=True)
+    msgs = [str(x.message) for x in w if issubclass(x.category, UserWarning)]
+    assert not msgs, msgs
+
+
+def test_make_without_import_and_register_envs():
+    code = ("import gymnasium as gym; e = gym.make('sph_gym:sph_gym/WaveMachine-v0'); "
+            "o, _ = e.reset(seed=0); print(o.shape)")
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=600)
+    assert r.returncode == 0, r.stderr
+    gym.register_envs(sph_gym)
+    assert all(i in gym.registry for i in IDS)
+
+
+def rollout_obs(env_id, seed, n=50, threads=None):
+    env = gym.make(env_id, threads=threads)
+    obs, info = env.reset(seed=seed)
+    rng = np.random.default_rng(123)
+    out, rew = [obs], []
+    for _ in range(n):
+        obs, r, *_ = env.step(rng.uniform(-1, 1, 1).astype(np.float32))
+        out.append(obs)
+        rew.append(r)
+    return np.array(out), np.array(rew), info
+
+
+@pytest.mark.parametrize("env_id", IDS)
+def test_same_seed_same_rollout_any_threads(env_id):
+    n0 = numba.get_num_threads()
+    a = rollout_obs(env_id, 7, threads=1)
+    b = rollout_obs(env_id, 7, threads=min(2, numba.config.NUMBA_NUM_THREADS))
+    numba.set_num_threads(n0)
+    np.testing.assert_array_equal(a[0], b[0])
+    np.testing.assert_array_equal(a[1], b[1])
+    c = rollout_obs(env_id, 8, n=1)
+    assert not np.array_equal(a[0][0], c[0][0]) or a[2] != c[2]
+
+
+def test_bad_actions_and_config():
+    env = gym.make("sph_gym/WaveMachine-v0")
+    env.reset(seed=0)
+    with pytest.raises(ValueError, match="finite"):
+        env.step(np.array([np.nan], dtype=np.float32))
+    with pytest.raises(ValueError, match="shape"):
+        env.step(np.zeros(3, dtype=np.float32))
+    obs, r, term, trunc, info = env.step(np.array([5.0], dtype=np.float32))   # clipped
+    assert env.observation_space.contains(obs)
+    for kw, name in (({"n_bins": 1}, "n_bins"), ({"control_dt": -1}, "control_dt"),
+                     ({"height_range": (0.01, 0.5)}, "breaking"), ({"paddle": "wedge"}, "paddle"),
+                     ({"dim": 5}, "dim"), ({"depth": -1.0}, "depth"),
+                     ({"max_speed": 0.01}, "max_speed")):
+        with pytest.raises(ValueError, match=name):
+            gym.make("sph_gym/WaveMachine-v0", **kw)
+    with pytest.raises(ValueError, match="disturbance"):
+        gym.make("sph_gym/WaveAbsorb-v0", disturbance="tsunami")
+
+
+def test_dt_truncation_and_info():
+    env = gym.make("sph_gym/WaveMachine-v0", episode_seconds=0.5)
+    assert env.unwrapped.dt == pytest.approx(0.05)
+    assert env.metadata["render_fps"] == 20
+    env.reset(seed=0)
+    steps, trunc = 0, False
+    while not trunc:
+        obs, r, term, trunc, info = env.step(np.zeros(1, dtype=np.float32))
+        assert not term and -1.02 <= r <= 0.0
+        steps += 1
+    assert steps == 10 and info["sim_time"] == pytest.approx(0.5)
+    for key in ("wall_position", "wave_height", "substeps", "max_density_error"):
+        assert key in info
+
+
+def episode_rewards(env, policy, seed, options):
+    rs = []
+    rollout(env, policy, seed=seed, options=options,
+            record=lambda e, o, i: rs.append(None))
+    return rs
+
+
+def test_biesel_sine_scores_well():
+    env = gym.make("sph_gym/WaveMachine-v0")
+    opts = {"height": 0.025, "period": 1.0}
+    out = {}
+    for name, pol in (("biesel", BieselSine(env)), ("zero", Zero()),
+                      ("slow", BieselSine(env, period_factor=1.6)),
+                      ("fast", BieselSine(env, period_factor=0.7))):
+        obs, info = env.reset(seed=0, options=opts)
+        pol.reset(obs, info)
+        rs = []
+        for _ in range(200):
+            obs, r, term, trunc, info = env.step(pol(obs, info))
+            rs.append(r)
+        out[name] = np.array(rs)
+    # once the wave has reached the probe (second half), the Biesel sine is near 0
+    assert out["biesel"][100:].mean() > -0.1
+    assert out["biesel"].sum() > -80
+    for name in ("zero", "slow", "fast"):
+        assert out[name].sum() < -150, (name, out[name].sum())
+        assert out[name][100:].mean() < -0.8
+
+
+def test_linear_absorber_beats_nothing():
+    env = gym.make("sph_gym/WaveAbsorb-v0")
+    opts = {"mode": 1, "amplitude": 0.015}
+    R_a, *_ = rollout(env, LinearAbsorber(env), seed=0, options=opts)
+    R_0, *_ = rollout(env, Zero(), seed=0, options=opts)
+    assert R_a > 1.3 * R_0
+
+
+def test_render_rgb_array_and_record_video(tmp_path):
+    env = gym.make("sph_gym/WaveMachine-v0", render_mode="rgb_array", episode_seconds=0.3)
+    env = gym.wrappers.RecordVideo(env, str(tmp_path), episode_trigger=lambda e: True,
+                                   disable_logger=True)
+    env.reset(seed=0)
+    frame = env.render()
+    assert frame.ndim == 3 and frame.shape[2] == 3 and frame.dtype == np.uint8
+    assert frame.std() > 5
+    done = False
+    while not done:
+        *_, term, trunc, _ = env.step(np.ones(1, dtype=np.float32))
+        done = term or trunc
+    env.close()
+    assert any(p.suffix == ".mp4" for p in tmp_path.iterdir())
+
+
+def test_async_vector_env():
+    # "spawn": this test process has already run Numba's thread pool, which fork does not
+    # carry over safely (a plain script that forks before simulating works with the default)
+    envs = gym.make_vec("sph_gym/WaveMachine-v0", num_envs=2, vectorization_mode="async",
+                        vector_kwargs={"context": "spawn"})
+    obs, info = envs.reset(seed=[1, 2])
+    assert obs.shape[0] == 2
+    obs, r, term, trunc, info = envs.step(np.zeros((2, 1), dtype=np.float32))
+    assert np.isfinite(r).all()
+    # each worker runs one Numba thread and loaded the compiled kernels from the cache
+    threads = envs.call("numba_threads")
+    assert list(threads) == [1, 1]
+    assert max(envs.get_attr("first_call_seconds")) < 5.0     # compiling takes > 10 s
+    envs.close()
