@@ -111,7 +111,7 @@ def wave_height(t, eta, period, t_start, t_end=None):
     t = np.asarray(t, float)
     eta = np.asarray(eta, float)
     t_end = t[-1] if t_end is None else t_end
-    n_per = math.floor((t_end - t_start) / period)
+    n_per = math.floor((t_end - t_start) / period + 1e-9)
     if n_per < 1:
         raise ValueError(f"the window [{t_start}, {t_end}] s holds no whole period of {period} s")
     m = (t >= t_start) & (t <= t_start + n_per * period)

@@ -19,23 +19,27 @@ def colour_ramp(u):
 
 
 class Rasterizer:
-    """Maps the box [x0, x1] x [z0, z1] (m) onto an image of ``width`` pixels."""
+    """Maps the box [x0, x1] x [z0, z1] (m) onto an image of ``width`` pixels; ``z_stretch``
+    exaggerates the vertical scale (long flumes are flat)."""
 
-    def __init__(self, x0, x1, z0, z1, width=640):
+    def __init__(self, x0, x1, z0, z1, width=640, z_stretch=1.0):
         if not (x1 > x0 and z1 > z0):
             raise ValueError("the view box must have positive extent")
         if not (isinstance(width, int) and 16 <= width <= 8192):
             raise ValueError(f"width must be an integer pixel count in [16, 8192], got {width!r}")
         self.x0, self.x1, self.z0, self.z1 = x0, x1, z0, z1
         self.width = width
+        if not (z_stretch > 0):
+            raise ValueError(f"z_stretch must be > 0, got {z_stretch!r}")
         self.scale = width / (x1 - x0)
-        self.height = max(16, int(round((z1 - z0) * self.scale)))
+        self.zscale = self.scale * z_stretch
+        self.height = max(16, int(round((z1 - z0) * self.zscale)))
         self.height += self.height % 2       # even sizes for video encoders
         self.width += self.width % 2
 
     def to_px(self, x, z):
         i = ((np.asarray(x) - self.x0) * self.scale).astype(int)
-        j = (self.height - 1 - (np.asarray(z) - self.z0) * self.scale).astype(int)
+        j = (self.height - 1 - (np.asarray(z) - self.z0) * self.zscale).astype(int)
         return i, j
 
     def blank(self, colour=(245, 245, 245)):
@@ -52,7 +56,7 @@ class Rasterizer:
                 img[jj[ok], ii[ok]] = rgb[ok]
 
     def line(self, img, xa, za, xb, zb, colour=(40, 40, 40), thick=2):
-        n = int(max(abs(xb - xa), abs(zb - za)) * self.scale) + 2
+        n = int(max(abs(xb - xa) * self.scale, abs(zb - za) * self.zscale)) + 2
         xs = np.linspace(xa, xb, n)
         zs = np.linspace(za, zb, n)
         rgb = np.tile(np.array(colour, np.uint8), (n, 1))
@@ -71,6 +75,8 @@ def render_simulation(sim, width=640, speed_scale=None, rast=None):
     sp = np.sqrt((sim._v ** 2).sum(axis=1))
     vs = sc.v_ref * 0.5 if speed_scale is None else speed_scale
     r_px = max(1, int(math.ceil(0.5 * sc.dx * rast.scale)))
+    if rast.zscale > rast.scale * 1.5:
+        r_px = max(r_px, int(math.ceil(0.5 * sc.dx * rast.zscale)))
     rast.particles(img, x[:, 0], x[:, dim - 1], colour_ramp(sp / vs), radius_px=r_px)
     draw_planes(sim, rast, img)
     return img

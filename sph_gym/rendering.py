@@ -8,16 +8,20 @@ from solver.render import Rasterizer, render_simulation
 class FlumeRenderer:
     """Draws a flume environment's simulation. ``width`` in pixels."""
 
-    def __init__(self, sim, width=480):
+    def __init__(self, sim, width=960):
         sc = sim.scene
-        self.rast = Rasterizer(sc.tank_lo[0], sc.tank_hi[0], sc.tank_lo[-1],
-                               min(sc.tank_hi[-1], 2.0 * (sc.depth or sc.tank_hi[-1])), width)
+        z1 = min(sc.tank_hi[-1], 1.6 * (sc.depth or sc.tank_hi[-1]))
+        aspect = (sc.tank_hi[0] - sc.tank_lo[0]) / (z1 - sc.tank_lo[-1])
+        # exaggerate the vertical so a long flume's waves show (about 3:1 images)
+        self.rast = Rasterizer(sc.tank_lo[0], sc.tank_hi[0], sc.tank_lo[-1], z1, width,
+                               z_stretch=max(1.0, aspect / 3.0))
         self.window = None
         self.clock = None
 
-    def rgb(self, sim, probe_x=None, target=None):
-        """``target``: optional (x, eta) of the target wave to overlay (m)."""
-        img = render_simulation(sim, rast=self.rast)
+    def rgb(self, sim, probe_x=None, target=None, speed_scale=None):
+        """``target``: optional (x, eta) of the target wave to overlay (m); ``speed_scale``:
+        the speed (m/s) shown in the ramp's top colour."""
+        img = render_simulation(sim, rast=self.rast, speed_scale=speed_scale)
         r = self.rast
         d = sim.scene.depth or 0.0
         if probe_x is not None:

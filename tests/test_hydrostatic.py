@@ -29,18 +29,21 @@ def test_hydrostatic_tank_10s(settled):
     dx = sim.scene.dx
     vmax = 0.0
     t_end = sim.time + 10.0
+    fits = []
     while sim.time < t_end - 1e-9:
         sim.advance(0.25)
         vmax = max(vmax, float(np.sqrt((sim._v ** 2).sum(axis=1)).max()))
+        st = sim.state
+        m = st.x[:, -1] < 0.8 * d
+        fits.append(np.polyfit(st.x[m, -1], st.p[m], 1))
     # max speed below 1 % of sqrt(g d) over the 10 s
     assert vmax < 0.01 * math.sqrt(G * d), vmax / math.sqrt(G * d)
     # surface flat within 0.25 dx: every column's top particle at the same height
     top = top_particle_heights(sim)
     assert top.max() - top.min() < 0.25 * dx
-    # floor pressure within 2 % of rho0 g d: linear fit of p(z) away from the surface
-    st = sim.state
-    m = st.x[:, -1] < 0.8 * d
-    slope, p_floor = np.polyfit(st.x[m, -1], st.p[m], 1)
+    # floor pressure within 2 % of rho0 g d: linear fit of p(z) away from the surface,
+    # averaged over the 40 samples (acoustic noise of the weakly compressible model)
+    slope, p_floor = np.mean(fits, axis=0)
     assert p_floor == pytest.approx(RHO0 * G * d, rel=0.02)
     assert -slope == pytest.approx(RHO0 * G, rel=0.03)
     assert sim.collisions == 0                 # the wall terms hold the fluid, not the safety net

@@ -40,7 +40,7 @@ class FlumeEnv(gym.Env):
                  paddle="piston", absorber=True, absorber_length=None, control_dt=0.05,
                  episode_seconds=10.0, n_bins=32, preset="fast", max_stroke=0.05,
                  max_speed=0.3, max_accel=3.0, settle_seconds=1.0, cache_dir=None,
-                 threads=None, render_width=480, reference_period=1.0):
+                 threads=None, render_width=960, reference_period=1.0):
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise ValueError(f"render_mode must be one of {self.metadata['render_modes']} or None, "
                              f"got {render_mode!r}")
@@ -69,6 +69,7 @@ class FlumeEnv(gym.Env):
         if not (isinstance(render_width, int) and 64 <= render_width <= 4096):
             raise ValueError(f"render_width must be an integer in [64, 4096], got {render_width!r}")
         self.render_mode = render_mode
+        self._render_width = render_width
         pre = PRESETS[preset]
         if dx is None:
             dx = depth * pre["dx_over_depth"]
@@ -248,8 +249,9 @@ class FlumeEnv(gym.Env):
             return None
         if self._renderer is None:
             from ..rendering import FlumeRenderer
-            self._renderer = FlumeRenderer(self.sim)
-        frame = self._renderer.rgb(self.sim, **self._render_overlay())
+            self._renderer = FlumeRenderer(self.sim, self._render_width)
+        frame = self._renderer.rgb(self.sim, speed_scale=1.5 * self.max_speed,
+                                   **self._render_overlay())
         if self.render_mode == "human":
             self._renderer.show(frame, self.metadata["render_fps"])
             return None

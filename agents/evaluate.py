@@ -1,0 +1,127 @@
+"""Evaluate a trained agent against the scripted baselines on the same seeds.
+
+    python -m agents.evaluate --model PATH [--episodes N] [--seed S] [--out DIR] [--no-video]
+
+Reads config.json (and vecnormalize.pkl, if any) beside the model, runs N episodes of the
+model and of the baselines (WaveMachine: Biesel sine and zero action; WaveAbsorb: linear
+absorber and zero action) on seeds S..S+N-1, prints mean +- std returns, and writes a
+comparison plot (PNG), the returns (CSV) and a video of the model's first episode.
+"""
+import argparse
+import csv
+import json
+import os
+import sys
+
+from agents import require_sb3
+
+
+def parse(argv=None):
+    p = argparse.ArgumentParser(prog="python -m agents.evaluate", description=__doc__,
+                                formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--model", required=True)
+    p.add_argument("--episodes", type=int, default=5)
+    p.add_argument("--seed", type=int, default=1000)
+    p.add_argument("--out", default=None, help="default: the model's folder")
+    p.add_argument("--no-video", action="store_true")
+    a = p.parse_args(argv)
+    if a.episodes < 1:
+        p.error("--episodes must be >= 1")
+    if not os.path.exists(a.model):
+        p.error(f"--model {a.model} does not exist")
+    return a
+
+
+class ModelPolicy:
+    """A saved SB3 model as a baseline-style policy (obs normalised as in training)."""
+
+    def __init__(self, model, vecnorm=None):
+        self.model, self.vecnorm = model, vecnorm
+
+    def reset(self, obs=None, info=None):
+        pass
+
+    def __call__(self, obs, info):
+        o = obs if self.vecnorm is None else self.vecnorm.normalize_obs(obs)
+        action, _ = self.model.predict(o, deterministic=True)
+        return action
+
+
+def main(argv=None):
+    args = parse(argv)
+    require_sb3()
+    import pickle
+
+    import gymnasium as gym
+    import numpy as np
+    from stable_baselines3 import PPO, SAC, TD3
+
+    import sph_gym  # noqa: F401
+    from agents.baselines import BieselSine, LinearAbsorber, Zero, rollout
+    folder = os.path.dirname(os.path.abspath(args.model))
+    cfg_path = os.path.join(folder, "config.json")
+    if not os.path.exists(cfg_path):
+        raise SystemExit(f"no config.json beside {args.model}: it records the algorithm and env")
+    with open(cfg_path) as f:
+        cfg = json.load(f)
+    Algo = {"ppo": PPO, "sac": SAC, "td3": TD3}[cfg["algo"]]
+    model = Algo.load(args.model, device="cpu")
+    vecnorm = None
+    vn = os.path.join(folder, "vecnormalize.pkl")
+    if cfg.get("normalize") and os.path.exists(vn):
+        with open(vn, "rb") as f:
+            vecnorm = pickle.load(f)
+        vecnorm.training = False
+    out = args.out or folder
+    os.makedirs(out, exist_ok=True)
+    env_id = cfg["env"]
+    kw = cfg.get("env_kwargs", {})
+    env = gym.make(env_id, **kw)
+    if "WaveMachine" in env_id:
+        baselines = {"biesel_sine": BieselSine(env), "zero": Zero()}
+    else:
+        baselines = {"linear_absorber": LinearAbsorber(env), "zero": Zero()}
+    policies = {f"{cfg['algo']}": ModelPolicy(model, vecnorm), **baselines}
+    returns = {name: [] for name in policies}
+    for name, pol in policies.items():
+        for ep in range(args.episodes):
+            R, n, _ = rollout(env, pol, seed=args.seed + ep)
+            returns[name].append(R)
+    with open(os.path.join(out, "evaluation.csv"), "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(["policy", "seed", "return"])
+        for name, rs in returns.items():
+            for ep, R in enumerate(rs):
+                w.writerow([name, args.seed + ep, f"{R:.4f}"])
+    for name, rs in returns.items():
+        print(f"{name:>16}: return {np.mean(rs):8.2f} +- {np.std(rs):6.2f} over {len(rs)} episodes")
+    _plot(os.path.join(out, "evaluation.png"), returns, env_id)
+    if not args.no_video:
+        from solver.io import write_video
+        venv = gym.make(env_id, render_mode="rgb_array", **kw)
+        frames = []
+        rollout(venv, policies[cfg["algo"]], seed=args.seed,
+                record=lambda e, o, i: frames.append(e.render()))
+        write_video(os.path.join(out, "evaluation.mp4"), frames, fps=venv.metadata["render_fps"])
+    print(f"wrote {out}/evaluation.csv, evaluation.png" + ("" if args.no_video else ", evaluation.mp4"))
+    return 0
+
+
+def _plot(path, returns, env_id):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    import numpy as np
+    names = list(returns)
+    m = [np.mean(returns[n]) for n in names]
+    s = [np.std(returns[n]) for n in names]
+    fig, ax = plt.subplots(figsize=(6, 3.5), constrained_layout=True)
+    ax.bar(names, m, yerr=s, color=["C0"] + ["C7"] * (len(names) - 1), capsize=4)
+    ax.set_ylabel("episode return")
+    ax.set_title(f"{env_id}: trained agent vs baselines (same seeds)")
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,176 @@
+"""Train a Stable-Baselines3 agent on an sph-gym environment.
+
+    python -m agents.train --algo {ppo,sac,td3} --env ID [--timesteps N] [--n-envs K]
+                           [--seed S] [--out DIR] [--resume MODEL.zip] [--set KEY=VALUE ...]
+
+Hyperparameters come from ``agents/hyperparams/<algo>.yml`` keyed by env id (rl-zoo3's layout);
+``--set`` overrides one (YAML value syntax). Environments run in ``SubprocVecEnv`` workers
+(one Numba thread each) when K > 1, with ``VecNormalize`` where the file says so (saved beside
+the model as vecnormalize.pkl), an ``EvalCallback`` (its frequency divided by K so it counts
+total steps) keeping the best model, a ``CheckpointCallback``, TensorBoard logs under
+DIR/tb and a progress bar. ``--resume`` continues from a checkpoint or model.
+Needs the ``train`` extra: pip install -e ".[train]".
+"""
+import argparse
+import json
+import os
+import sys
+import time
+import warnings
+
+from agents import require_sb3
+
+ALGOS = ("ppo", "sac", "td3")
+
+
+def load_hyperparams(algo, env_id):
+    import yaml
+    path = os.path.join(os.path.dirname(__file__), "hyperparams", f"{algo}.yml")
+    with open(path) as f:
+        table = yaml.safe_load(f)
+    if env_id not in table:
+        raise SystemExit(f"{path} has no entry for {env_id!r} (it has {sorted(table)})")
+    return dict(table[env_id])
+
+
+def parse(argv=None):
+    p = argparse.ArgumentParser(prog="python -m agents.train", description=__doc__,
+                                formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--algo", required=True, choices=ALGOS)
+    p.add_argument("--env", default="sph_gym/WaveMachine-v0")
+    p.add_argument("--timesteps", type=int, default=100_000)
+    p.add_argument("--n-envs", type=int, default=None, help="parallel envs (default: from the yml)")
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--out", default=None, help="output folder (default runs/<algo>_<env>)")
+    p.add_argument("--resume", default=None, help="a model .zip to continue training from")
+    p.add_argument("--eval-freq", type=int, default=10_000, help="total env steps between evaluations")
+    p.add_argument("--eval-episodes", type=int, default=3)
+    p.add_argument("--checkpoint-freq", type=int, default=20_000, help="total env steps between checkpoints")
+    p.add_argument("--env-kwargs", default="{}", help="JSON dict passed to gym.make")
+    p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                   help="override a hyperparameter (YAML syntax), e.g. --set n_steps=64")
+    p.add_argument("--no-progress", action="store_true")
+    a = p.parse_args(argv)
+    if a.timesteps < 1:
+        p.error("--timesteps must be >= 1")
+    if a.n_envs is not None and a.n_envs < 1:
+        p.error("--n-envs must be >= 1")
+    if a.eval_freq < 1 or a.checkpoint_freq < 1 or a.eval_episodes < 1:
+        p.error("--eval-freq, --checkpoint-freq and --eval-episodes must be >= 1")
+    return a
+
+
+def make_env_id(env_id):
+    """'module:id' so that fresh worker processes import sph_gym and see its registration."""
+    return env_id if ":" in env_id else f"sph_gym:{env_id}"
+
+
+def main(argv=None):
+    args = parse(argv)
+    require_sb3()
+    import numpy as np
+    import yaml
+    from stable_baselines3 import PPO, SAC, TD3
+    from stable_baselines3.common.callbacks import CallbackList, CheckpointCallback, EvalCallback
+    from stable_baselines3.common.env_util import make_vec_env
+    from stable_baselines3.common.noise import NormalActionNoise
+    from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv, VecNormalize
+
+    hp = load_hyperparams(args.algo, args.env)
+    for item in args.set:
+        if "=" not in item:
+            raise SystemExit(f"--set expects KEY=VALUE, got {item!r}")
+        k, v = item.split("=", 1)
+        hp[k] = yaml.safe_load(v)
+    n_envs = int(args.n_envs or hp.pop("n_envs", 1))
+    hp.pop("n_envs", None)
+    normalize = bool(hp.pop("normalize", False))
+    policy = hp.pop("policy", "MlpPolicy")
+    if "policy_kwargs" in hp and isinstance(hp["policy_kwargs"], str):
+        hp["policy_kwargs"] = eval(hp["policy_kwargs"], {"__builtins__": {}, "dict": dict})  # noqa: S307
+    noise_type = hp.pop("noise_type", None)
+    noise_std = float(hp.pop("noise_std", 0.1))
+    try:
+        env_kwargs = json.loads(args.env_kwargs)
+    except json.JSONDecodeError as e:
+        raise SystemExit(f"--env-kwargs must be a JSON dict: {e}")
+    out = args.out or os.path.join("runs", f"{args.algo}_{args.env.split('/')[-1]}")
+    os.makedirs(out, exist_ok=True)
+    env_id = make_env_id(args.env)
+    vec_cls = SubprocVecEnv if n_envs > 1 else DummyVecEnv
+    vec_kw = {"start_method": "forkserver"} if n_envs > 1 else None
+    env = make_vec_env(env_id, n_envs=n_envs, seed=args.seed, vec_env_cls=vec_cls,
+                       vec_env_kwargs=vec_kw, env_kwargs=env_kwargs)
+    eval_env = make_vec_env(env_id, n_envs=1, seed=args.seed + 10_000, env_kwargs=env_kwargs)
+    if normalize:
+        env = VecNormalize(env, gamma=hp.get("gamma", 0.99))
+        eval_env = VecNormalize(eval_env, training=False, norm_reward=False)
+    if noise_type == "normal":
+        hp["action_noise"] = NormalActionNoise(np.zeros(1), noise_std * np.ones(1))
+    elif noise_type is not None:
+        raise SystemExit(f"noise_type must be 'normal', got {noise_type!r}")
+    Algo = {"ppo": PPO, "sac": SAC, "td3": TD3}[args.algo]
+    try:
+        import tensorboard  # noqa: F401
+        tb = os.path.join(out, "tb")
+    except ImportError:
+        warnings.warn("tensorboard is not installed: no TensorBoard logs (pip install tensorboard)")
+        tb = None
+    if args.resume:
+        model = Algo.load(args.resume, env=env, tensorboard_log=tb)
+        if normalize:
+            found = [p for p in _vecnormalize_candidates(args.resume) if os.path.exists(p)]
+            if not found:
+                raise SystemExit(f"no VecNormalize statistics found beside {args.resume}")
+            env = VecNormalize.load(found[0], env.venv)
+            model.set_env(env)
+        reset = False
+    else:
+        model = Algo(policy, env, seed=args.seed, verbose=0, tensorboard_log=tb, **hp)
+        reset = True
+    callbacks = CallbackList([
+        EvalCallback(eval_env, n_eval_episodes=args.eval_episodes,
+                     eval_freq=max(args.eval_freq // n_envs, 1), best_model_save_path=out,
+                     log_path=out, deterministic=True, verbose=0),
+        CheckpointCallback(save_freq=max(args.checkpoint_freq // n_envs, 1),
+                           save_path=os.path.join(out, "checkpoints"), name_prefix="model",
+                           save_vecnormalize=normalize),
+    ])
+    progress = not args.no_progress and sys.stderr.isatty()
+    if progress:
+        try:
+            import rich  # noqa: F401
+            import tqdm  # noqa: F401
+        except ImportError:
+            progress = False
+    t0 = time.perf_counter()
+    model.learn(total_timesteps=args.timesteps, callback=callbacks, progress_bar=progress,
+                reset_num_timesteps=reset, tb_log_name=args.algo)
+    wall = time.perf_counter() - t0
+    model.save(os.path.join(out, "model.zip"))
+    if normalize:
+        env.save(os.path.join(out, "vecnormalize.pkl"))
+    cfg = {"algo": args.algo, "env": args.env, "env_kwargs": env_kwargs, "seed": args.seed,
+           "timesteps": int(model.num_timesteps), "n_envs": n_envs, "normalize": normalize,
+           "hyperparams": {k: repr(v) for k, v in hp.items()}, "wall_s": wall}
+    with open(os.path.join(out, "config.json"), "w") as f:
+        json.dump(cfg, f, indent=2)
+    print(f"trained {args.algo} on {args.env}: {model.num_timesteps} steps in {wall:.0f} s "
+          f"({model.num_timesteps / max(wall, 1e-9):.0f} steps/s); wrote {out}/model.zip")
+    env.close()
+    eval_env.close()
+    return 0
+
+
+def _vecnormalize_candidates(model_path):
+    d = os.path.dirname(model_path)
+    stem = os.path.splitext(os.path.basename(model_path))[0]       # model_2000_steps
+    out = [os.path.join(d, "vecnormalize.pkl")]
+    if stem.endswith("_steps"):
+        prefix, n = stem.rsplit("_", 2)[0], stem.rsplit("_", 2)[1]
+        out.insert(0, os.path.join(d, f"{prefix}_vecnormalize_{n}_steps.pkl"))
+    return out
+
+
+if __name__ == "__main__":
+    sys.exit(main())

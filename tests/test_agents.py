@@ -1,0 +1,65 @@
+"""Training smoke tests (each algorithm), save/load, evaluation, sine rollout script."""
+import json
+import os
+import subprocess
+import sys
+
+import pytest
+
+pytest.importorskip("stable_baselines3")
+
+SMALL = {
+    "ppo": ["--set", "n_steps=32", "--set", "batch_size=16", "--set", "n_epochs=1"],
+    "sac": ["--set", "learning_starts=16", "--set", "batch_size=16", "--set", "buffer_size=1000",
+            "--set", "gradient_steps=1", "--set", "train_freq=4"],
+    "td3": ["--set", "learning_starts=16", "--set", "batch_size=16", "--set", "buffer_size=1000",
+            "--set", "gradient_steps=1", "--set", "train_freq=4"],
+}
+ENV_KW = json.dumps({"episode_seconds": 1.0})
+
+
+def run(args, timeout=900):
+    r = subprocess.run([sys.executable, "-m"] + args, capture_output=True, text=True,
+                       timeout=timeout)
+    assert r.returncode == 0, r.stdout[-2000:] + r.stderr[-4000:]
+    return r.stdout
+
+
+@pytest.mark.parametrize("algo", ["ppo", "sac", "td3"])
+def test_train_smoke_save_load_evaluate(algo, tmp_path):
+    out = tmp_path / algo
+    stdout = run(["agents.train", "--algo", algo, "--env", "sph_gym/WaveMachine-v0",
+                  "--timesteps", "64", "--n-envs", "1", "--out", str(out), "--eval-freq", "40",
+                  "--eval-episodes", "1", "--checkpoint-freq", "32", "--env-kwargs", ENV_KW,
+                  "--no-progress"] + SMALL[algo])
+    assert "trained" in stdout
+    assert (out / "model.zip").exists() and (out / "config.json").exists()
+    assert (out / "evaluations.npz").exists()              # EvalCallback ran
+    assert any((out / "checkpoints").iterdir())            # CheckpointCallback ran
+    if algo == "ppo":                                      # VecNormalize saved beside the model
+        assert (out / "vecnormalize.pkl").exists()
+        # resume from a checkpoint
+        ck = sorted(p for p in (out / "checkpoints").iterdir() if p.suffix == ".zip")[0]
+        run(["agents.train", "--algo", algo, "--env", "sph_gym/WaveMachine-v0", "--timesteps",
+             "32", "--n-envs", "1", "--out", str(tmp_path / "resumed"), "--resume", str(ck),
+             "--env-kwargs", ENV_KW, "--no-progress"] + SMALL[algo])
+    ev = run(["agents.evaluate", "--model", str(out / "model.zip"), "--episodes", "1",
+              "--no-video"])
+    assert algo in ev and "biesel_sine" in ev
+    assert (out / "evaluation.png").exists()
+
+
+def test_sine_script(tmp_path):
+    out = tmp_path / "sine"
+    stdout = run(["agents.sine", "--seconds", "2.0", "--out", str(out), "--height", "0.025",
+                  "--target-period", "1.0"])
+    line = [l for l in stdout.splitlines() if l.startswith("episode 0")][0]
+    assert "return=" in line and "Biesel H=" in line
+    files = os.listdir(out)
+    assert {"ep00_probe.csv", "ep00_elevation.png", "ep00.mp4"} <= set(files)
+
+
+def test_sine_script_bad_args():
+    r = subprocess.run([sys.executable, "-m", "agents.sine", "--period", "1.0"],
+                       capture_output=True, text=True, timeout=120)
+    assert r.returncode != 0 and "--stroke" in r.stderr
