@@ -65,6 +65,16 @@ def lattice_particles(scene):
             top = b.hi[-1] + b.surface(pts[:, 0])
             keep = pts[:, -1] < top
             pts, top = pts[keep], top[keep]
+        # compress the lattice vertically to the hydrostatic density, so each particle's
+        # volume m/rho matches its spacing (else the SPH gradient under-reads by rho0/rho and
+        # the settled floor pressure comes out ~2 % high): z' = z - int_0^z (1 - rho0/rho) dz
+        # with rho0/rho ~ 1 - g (top - z)/c0^2 (first order in g d / c0^2, ~1 %)
+        base = b.lo[-1]
+        zr = pts[:, -1] - base
+        hr = top - base
+        q = g / scene.c0 ** 2
+        pts[:, -1] = base + zr - q * (hr * zr - 0.5 * zr * zr)
+        top = base + hr - 0.5 * q * hr * hr
         xs.append(pts)
         ps.append(rho0 * g * np.maximum(top - pts[:, -1], 0.0))
         vel = np.zeros(dim) if b.velocity is None else np.asarray(b.velocity, float)
