@@ -9,11 +9,13 @@ Knows nothing about Gymnasium. Public API::
 """
 import os
 
-# Numba's default OpenMP layer spin-waits: on a shared 2-core machine a 2-thread run slowed
-# ~4x whenever another process was busy. The workqueue layer and passive OpenMP waiting do not
-# (benchmarks/throughput.py measures it). Users can still override both.
-os.environ.setdefault("NUMBA_THREADING_LAYER", "workqueue")
+# Numba's OpenMP layer spin-waits by default: on a shared 2-core machine a 2-thread run slowed
+# down whenever another process was busy. With passive waiting OpenMP was the fastest layer
+# under load (benchmarks/throughput.py: 2.68 M particle-steps/s against 2.24 M for workqueue
+# and 2.31 M for spinning OpenMP); workqueue is the fallback where OpenMP is missing.
+# Users can still override all three variables.
 os.environ.setdefault("OMP_WAIT_POLICY", "PASSIVE")
+os.environ.setdefault("NUMBA_THREADING_LAYER_PRIORITY", "omp workqueue tbb")
 
 from . import scenes, theory  # noqa: E402
 from .scene import Absorber, FluidBlock, Physics, Plane, Scene  # noqa: E402

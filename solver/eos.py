@@ -9,7 +9,7 @@
 Both have ``dp/drho = c0^2`` at ``rho0``.
 """
 import numpy as np
-from numba import njit, prange
+from numba import njit
 
 LINEAR = 0
 TAIT = 1
@@ -24,10 +24,10 @@ def pressure(eos, rho, rho0, c0, gamma):
     return c0 * c0 * (rho - rho0)
 
 
-@njit(cache=True, parallel=True)
+@njit(cache=True)
 def pressure_all(eos, rho, rho0, c0, gamma, clamp_negative, p):
     """p[i] = pressure(rho[i]); negative pressure clamped to 0 if ``clamp_negative``."""
-    for i in prange(rho.shape[0]):
+    for i in range(rho.shape[0]):
         pi = pressure(eos, rho[i], rho0, c0, gamma)
         if clamp_negative and pi < 0.0:
             pi = 0.0

@@ -43,16 +43,17 @@ def time_step(h, c0, v_max, a_max, nu, cfl=CFL):
     return limits[name], name
 
 
-@njit(cache=True, parallel=True)
+# the O(N) loops stay serial: a parallel launch costs more than they do at flume sizes
+@njit(cache=True)
 def _kick(v, a, half_dt, dim):
-    for i in prange(v.shape[0]):
+    for i in range(v.shape[0]):
         for d in range(dim):
             v[i, d] += half_dt * a[i, d]
 
 
-@njit(cache=True, parallel=True)
+@njit(cache=True)
 def _drift(x, v, dt, dim):
-    for i in prange(x.shape[0]):
+    for i in range(x.shape[0]):
         for d in range(dim):
             x[i, d] += dt * v[i, d]
 

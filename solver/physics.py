@@ -70,6 +70,9 @@ def density_rate(x, v, rho, nbr, nnbr, dim, kernel, kc, prm, planes, tabs, drho_
     dcoef = delta * hs * c0 * 2.0 * m
     hyd = rho0 * g / (c0 * c0)      # hydrostatic density gradient (kg/m^4)
     nplanes = planes.shape[0]
+    inv_rho = np.empty(n)
+    for i in range(n):
+        inv_rho[i] = 1.0 / rho[i]
     for i in prange(n):
         dr = 0.0
         rhoi = rho[i]
@@ -94,7 +97,7 @@ def density_rate(x, v, rho, nbr, nnbr, dim, kernel, kc, prm, planes, tabs, drho_
             dr -= m * f * vr
             if delta > 0.0:
                 rz = r1 if dim == 2 else r2                  # z_i - z_j
-                dr += dcoef * (rho[j] - rhoi - hyd * rz) * f / rho[j]
+                dr += dcoef * (rho[j] - rhoi - hyd * rz) * f * inv_rho[j]
         n_near = 0
         for k in range(nplanes):
             s = signed_distance(planes, k, x[i], dim)
@@ -134,7 +137,7 @@ def forces(x, v, rho, p, nbr, nnbr, dim, kernel, kc, prm, planes, tabs, a_out, w
     nplanes = planes.shape[0]
     pr2 = np.empty(n)
     inv_rho = np.empty(n)
-    for i in prange(n):
+    for i in range(n):
         inv_rho[i] = 1.0 / rho[i]
         pr2[i] = p[i] * inv_rho[i] * inv_rho[i]
     for i in prange(n):

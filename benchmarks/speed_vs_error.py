@@ -1,0 +1,143 @@
+"""Speed against error for the validation cases, sweeping one setting at a time around a
+base configuration: resolution (3 levels of dx), sound speed (c0 / v_ref = 5, 10, 20), kernel
+(Wendland vs the paper's Mueller set), equation of state (Tait vs the paper's linear form),
+density diffusion (delta-SPH on/off), and 2-D vs 3-D where it applies.
+
+    python benchmarks/speed_vs_error.py [--quick] [--out benchmarks/results]
+
+Writes speed_vs_error.csv, speed_vs_error.png (error against wall seconds per simulated
+second, one panel per case, Pareto front marked) and speed_vs_error.md. ``--quick`` runs a
+CI-sized subset (coarse resolutions, three cases) in a few minutes.
+"""
+import argparse
+import csv
+import math
+import os
+import time
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+
+
+def configs(quick):
+    """(case, label, kwargs) one-at-a-time sweeps around each case's base."""
+    out = []
+    base_dx = {"piston": 0.3 / 20, "flap": 0.3 / 20, "standing_wave": 0.5 / 20,
+               "dam_break": 0.05715 / 20, "hydrostatic": 0.3 / 20}
+    dx_levels = {"piston": [0.3 / 10, 0.3 / 20, 0.3 / 30], "flap": [0.3 / 10, 0.3 / 20, 0.3 / 30],
+                 "standing_wave": [0.5 / 10, 0.5 / 20, 0.5 / 40],
+                 "dam_break": [0.05715 / 10, 0.05715 / 20, 0.05715 / 40],
+                 "hydrostatic": [0.3 / 10, 0.3 / 20, 0.3 / 30]}
+    cases = ["standing_wave", "dam_break", "hydrostatic"] if quick else list(base_dx)
+    for case in cases:
+        b = base_dx[case]
+        levels = dx_levels[case][:2] if quick else dx_levels[case]
+        for dx in levels:
+            out.append((case, f"dx={dx:.4g}", {"dx": dx}))
+        for cf in ((5.0, 20.0) if not quick else (5.0,)):
+            out.append((case, f"c0={cf:g} v_ref", {"dx": b, "physics": {"c0_factor": cf}}))
+        out.append((case, "kernel=muller", {"dx": b, "physics": {"kernel": "muller"}}))
+        out.append((case, "eos=linear", {"dx": b, "physics": {"eos": "linear"}}))
+        if not quick:
+            out.append((case, "delta=0", {"dx": b, "physics": {"delta": 0.0}}))
+            out.append((case, "fast preset", {"dx": dx_levels[case][0],
+                                              "physics": {"c0_factor": 5.0, "alpha": 0.05}}))
+            if case in ("dam_break", "hydrostatic", "standing_wave"):
+                out.append((case, "3-D", {"dx": dx_levels[case][0], "dim": 3}))
+    return out
+
+
+def with_defaults(case, kw):
+    """Fill the scene's default physics under a partial override (alpha etc. stay per scene)."""
+    from solver import scenes
+    builder = {"piston": scenes.wave_machine, "flap": scenes.wave_machine,
+               "standing_wave": scenes.standing_wave, "dam_break": scenes.dam_break,
+               "hydrostatic": scenes.hydrostatic_tank}[case]
+    phys = kw.get("physics")
+    if phys is not None:
+        base = builder().physics
+        from dataclasses import asdict
+        kw = dict(kw, physics={**asdict(base), **phys})
+    return kw
+
+
+def main(argv=None):
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--quick", action="store_true")
+    p.add_argument("--out", default=os.path.join(HERE, "results"))
+    a = p.parse_args(argv)
+    os.makedirs(a.out, exist_ok=True)
+    from solver import SimulationError
+    from solver.validation import CASES
+    rows = []
+    t_all = time.perf_counter()
+    for case, label, kw in configs(a.quick):
+        t0 = time.perf_counter()
+        try:
+            r = CASES[case](**with_defaults(case, kw))
+            status = "ok"
+        except SimulationError as e:
+            r = {"error": float("nan"), "value": float("nan"), "reference": float("nan"), "n": 0,
+                 "steps": e.step, "sim_s": e.time, "wall_s": time.perf_counter() - t0,
+                 "psteps": float("nan"), "wall_per_sim_s": float("nan")}
+            status = f"diverged at t={e.time:.3g} s"
+        row = {"case": case, "setting": label, "status": status, **r}
+        rows.append(row)
+        print(f"{case:>14} {label:>16}: error {100 * row['error']:6.2f} %  "
+              f"{row['wall_per_sim_s']:7.2f} wall s/sim s  {row['psteps'] / 1e6:5.2f} M p-steps/s  "
+              f"N={row['n']} {status}", flush=True)
+    keys = ["case", "setting", "status", "error", "value", "reference", "n", "steps", "sim_s",
+            "wall_s", "psteps", "wall_per_sim_s"]
+    name = "speed_vs_error_quick" if a.quick else "speed_vs_error"
+    with open(os.path.join(a.out, f"{name}.csv"), "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=keys, extrasaction="ignore")
+        w.writeheader()
+        w.writerows(rows)
+    _plot(os.path.join(a.out, f"{name}.png"), rows)
+    md = [f"Command: `python benchmarks/speed_vs_error.py{' --quick' if a.quick else ''}` "
+          f"({os.cpu_count()} cores, total {time.perf_counter() - t_all:.0f} s). Error: relative, "
+          "against physics.md (Biesel height, dispersion period, Martin & Moyce front RMS with "
+          "T shifted +0.175, rho0 g d). Cost: wall seconds per simulated second.\n",
+          "| case | setting | error | wall s / sim s | particle-steps/s | particles | status |",
+          "|---|---|---|---|---|---|---|"]
+    for r in rows:
+        md.append(f"| {r['case']} | {r['setting']} | {100 * r['error']:.2f} % | "
+                  f"{r['wall_per_sim_s']:.2f} | {r['psteps'] / 1e6:.2f} M | {r['n']} | {r['status']} |")
+    with open(os.path.join(a.out, f"{name}.md"), "w") as f:
+        f.write("\n".join(md) + "\n")
+    print(f"wrote {a.out}/{name}.csv, .png, .md")
+
+
+def _plot(path, rows):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    cases = list(dict.fromkeys(r["case"] for r in rows))
+    fig, axes = plt.subplots(1, len(cases), figsize=(4.2 * len(cases), 3.8), constrained_layout=True,
+                             squeeze=False)
+    for ax, case in zip(axes[0], cases):
+        rs = [r for r in rows if r["case"] == case and r["status"] == "ok"]
+        xs = [r["wall_per_sim_s"] for r in rs]
+        ys = [100 * max(r["error"], 1e-4) for r in rs]
+        ax.scatter(xs, ys)
+        for r, x, y in zip(rs, xs, ys):
+            ax.annotate(r["setting"], (x, y), fontsize=7, xytext=(3, 3), textcoords="offset points")
+        front = sorted(zip(xs, ys))
+        px, py, best = [], [], math.inf
+        for x, y in front:
+            if y < best:
+                best = y
+                px.append(x)
+                py.append(y)
+        ax.plot(px, py, "r--", lw=1, label="Pareto front")
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+        ax.set_xlabel("wall s per simulated s (2 cores)")
+        ax.set_ylabel("error (%)")
+        ax.set_title(case)
+        ax.legend(fontsize=7)
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+if __name__ == "__main__":
+    main()
