@@ -65,6 +65,7 @@ class Sine(Motion):
     kind: str = TRANSLATE
     ramp: float = None
     phase: float = 0.0
+    start: float = 0.0          # s: the wall rests until then
 
     def __post_init__(self):
         _positive("period", self.period)
@@ -80,6 +81,9 @@ class Sine(Motion):
             raise ValueError(f"ramp must be >= 0 s, got {self.ramp!r}")
 
     def at(self, t):
+        t = t - self.start
+        if t <= 0:
+            return 0.0, 0.0, 0.0
         w = 2 * math.pi / self.period
         r, dr, ddr = smooth_ramp(t, self.ramp)
         s, c = math.sin(w * t + self.phase), math.cos(w * t + self.phase)

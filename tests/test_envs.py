@@ -171,3 +171,26 @@ def test_async_vector_env():
     assert list(threads) == [1, 1]
     assert max(envs.get_attr("first_call_seconds")) < 5.0     # compiling takes > 10 s
     envs.close()
+
+
+@pytest.mark.parametrize("disturbance,opts", [("hump", {"amplitude": 0.015, "centre": 0.8}),
+                                              ("paddle", None)])
+def test_absorber_other_disturbances(disturbance, opts):
+    env = gym.make("sph_gym/WaveAbsorb-v0", disturbance=disturbance, episode_seconds=6.0)
+    R_a, *_ = rollout(env, LinearAbsorber(env), seed=0, options=opts)
+    R_0, *_ = rollout(env, Zero(), seed=0, options=opts)
+    assert R_a > 1.3 * R_0
+    if disturbance == "paddle":
+        # a fixed wall doubles the wave (standing wave): about -1 per step once it is full
+        assert R_0 / 120 < -0.6
+
+
+def test_3d_environment_runs():
+    env = gym.make("sph_gym/WaveMachine-v0", dim=3, width=0.2, dx=0.05, episode_seconds=0.2)
+    obs, info = env.reset(seed=0)
+    assert env.observation_space.contains(obs)
+    done = False
+    while not done:
+        obs, r, term, trunc, info = env.step(np.ones(1, dtype=np.float32))
+        done = term or trunc
+    assert env.unwrapped.sim.dim == 3 and np.isfinite(obs).all()

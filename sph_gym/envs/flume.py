@@ -40,7 +40,7 @@ class FlumeEnv(gym.Env):
                  paddle="piston", absorber=True, absorber_length=None, control_dt=0.05,
                  episode_seconds=10.0, n_bins=32, preset="fast", max_stroke=0.05,
                  max_speed=0.3, max_accel=3.0, settle_seconds=1.0, cache_dir=None,
-                 threads=None, render_width=960, reference_period=1.0):
+                 threads=None, render_width=960, reference_period=1.0, far_paddle=None):
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise ValueError(f"render_mode must be one of {self.metadata['render_modes']} or None, "
                              f"got {render_mode!r}")
@@ -91,13 +91,28 @@ class FlumeEnv(gym.Env):
                            absorber_length=absorber_length, preset=preset,
                            max_stroke=self.max_stroke, max_speed=self.max_speed,
                            max_accel=self.max_accel, settle_seconds=float(settle_seconds),
-                           reference_period=float(reference_period))
+                           reference_period=float(reference_period),
+                           far_paddle=None if far_paddle is None else list(far_paddle))
         self.scene = scenes.wave_machine(
             dim=dim, dx=dx, depth=depth, length=length, width=width if dim == 3 else None,
             paddle=paddle, period=reference_period, stroke=2 * max_stroke, absorber=absorber,
             absorber_length=absorber_length, motion="commanded",
             max_speed=max_speed / lever, max_accel=max_accel / lever, physics=pre["physics"],
             probes=())
+        if far_paddle is not None:
+            # a sine piston in place of the far wall, at rest until the settling is over
+            from dataclasses import replace
+
+            from solver.motion import Sine
+            stroke, period = (float(v) for v in far_paddle)
+            _check_range("far_paddle stroke", stroke, 0, 0.5 * depth, lo_open=True)
+            _check_range("far_paddle period", period, 0.1, 60)
+            mot = Sine(0.5 * stroke, period, start=float(settle_seconds))
+            planes = tuple(replace(p, motion=mot, name="far paddle") if p.name == "far wall" else p
+                           for p in self.scene.planes)
+            hi = list(self.scene.tank_hi)
+            hi[0] += 0.5 * stroke + dx
+            self.scene = replace(self.scene, planes=planes, tank_hi=tuple(hi))
         self.sim = Simulation(self.scene, threads=threads)
         # seconds of the first force evaluation: compile time, or ~0.1 s from Numba's cache
         self.first_call_seconds = self.sim.first_call_seconds

@@ -7,7 +7,7 @@ from solver.scene import _check_range
 
 from .flume import G, FlumeEnv
 
-DISTURBANCES = ("slosh", "hump")
+DISTURBANCES = ("slosh", "hump", "paddle")
 
 
 class WaveAbsorbEnv(FlumeEnv):
@@ -38,11 +38,17 @@ class WaveAbsorbEnv(FlumeEnv):
 
     ## Starting State
     The settled still tank (cached), then a disturbance drawn from ``self.np_random`` and
-    imposed as the linear-theory velocity field (the surface is flat at t = 0 and rises):
+    imposed as the linear-theory velocity field (the surface is flat at t = 0 and rises), or
+    incident waves:
     * ``"slosh"``: one sloshing mode n ~ U{1, 2, 3} of amplitude ~ U(amplitude_range) x depth;
     * ``"hump"``: a Gaussian hump of random amplitude and centre (in [0.3, 0.9] length, width
       ~ depth), decomposed on the first 8 sloshing modes, each started with the velocity field
       that raises it to its share of the hump.
+    * ``"paddle"``: a Biesel sine piston replaces the far wall and sends regular waves of
+      ``incident_height`` (default 0.06 d) and ``incident_period`` (default 1.2 s at 0.3 m)
+      toward the agent's wall; E_0 is then the energy of that wave filling the tank,
+      ``rho g H^2 / 8 * length``, so a perfect absorber scores about -1/2 per step (the incident
+      wave stays) and a fixed wall about -1 (a standing wave of twice the height).
     ``reset(options={"mode": n, "amplitude": a, "centre": x})`` fixes the draw.
 
     ## Episode End
@@ -53,15 +59,16 @@ class WaveAbsorbEnv(FlumeEnv):
     The flume base's (``dim``, ``dx``, ``depth`` (0.3 m), ``length`` (default 4 x depth),
     ``control_dt``, ``episode_seconds``, ``n_bins``, ``preset``, ``max_stroke`` (0.05 m),
     ``max_speed`` (0.3 m/s), ``max_accel`` (3 m/s^2), ``cache_dir``, ``threads``), plus
-    ``disturbance`` ("slosh" or "hump") and ``amplitude_range`` (fraction of depth,
-    default (0.03, 0.08), at most 0.15).
+    ``disturbance`` ("slosh", "hump" or "paddle"), ``amplitude_range`` (fraction of depth,
+    default (0.03, 0.08), at most 0.15), and for "paddle" ``incident_height`` (m, below half
+    the breaking height) and ``incident_period`` (s).
 
     ``info``: ``sim_time``, ``wall_position``, ``wall_velocity``, ``surface_energy`` (J per m
     of span in 2-D), ``initial_energy``, ``substeps``, ``max_density_error``.
     """
 
     def __init__(self, render_mode=None, *, disturbance="slosh", amplitude_range=(0.03, 0.08),
-                 depth=0.3, length=None, **kwargs):
+                 depth=0.3, length=None, incident_height=None, incident_period=None, **kwargs):
         if disturbance not in DISTURBANCES:
             raise ValueError(f"disturbance must be one of {DISTURBANCES}, got {disturbance!r}")
         ar = tuple(float(a) for a in amplitude_range)
@@ -71,8 +78,21 @@ class WaveAbsorbEnv(FlumeEnv):
         _check_range("depth", depth, 0.02, 5.0)
         length = 4.0 * depth if length is None else length
         self.disturbance, self.amplitude_range = disturbance, ar
+        far = None
+        if disturbance == "paddle":
+            from solver import theory
+            Ti = math.sqrt(depth / 0.3) * 1.2 if incident_period is None else incident_period
+            Hi = 0.06 * depth if incident_height is None else incident_height
+            _check_range("incident_period", Ti, 0.1, 60)
+            _check_range("incident_height", Hi, 0, 0.5 * theory.breaking_height(Ti, depth), lo_open=True)
+            self.incident_height, self.incident_period = float(Hi), float(Ti)
+            far = (theory.stroke_for_height("piston", Hi, Ti, depth), Ti)
+            length = max(length, 1.5 * theory.wavelength(Ti, depth))
+        elif incident_height is not None or incident_period is not None:
+            raise ValueError("incident_height and incident_period apply to disturbance='paddle' only")
         super().__init__(render_mode, depth=depth, length=length, absorber=False,
-                         reference_period=2.0 * length / math.sqrt(G * depth), **kwargs)
+                         reference_period=2.0 * length / math.sqrt(G * depth), far_paddle=far,
+                         **kwargs)
         self.e0 = 1.0
         self._e_s = 0.0
 
@@ -94,6 +114,14 @@ class WaveAbsorbEnv(FlumeEnv):
         amp = float(rng.uniform(*self.amplitude_range)) * d if amp is None else float(amp)
         u = np.zeros_like(x)
         w = np.zeros_like(x)
+        if self.disturbance == "paddle":
+            # still tank; the far paddle starts now. E_0: the incident regular wave filling the
+            # tank, rho g H^2 / 8 per unit area (its surface energy is half of that)
+            H = self.incident_height
+            self.e0 = 1000.0 * G * H * H / 8.0 * self.length * self.scene.width
+            self._disturbance_info = {"incident_height": H, "incident_period": self.incident_period}
+            self._e_s = self._surface_energy()
+            return
         if self.disturbance == "slosh":
             n = options.get("mode")
             n = int(rng.integers(1, 4)) if n is None else int(n)
