@@ -194,3 +194,36 @@ def test_3d_environment_runs():
         obs, r, term, trunc, info = env.step(np.ones(1, dtype=np.float32))
         done = term or trunc
     assert env.unwrapped.sim.dim == 3 and np.isfinite(obs).all()
+
+
+def test_sb3_subproc_vec_env():
+    pytest.importorskip("stable_baselines3")
+    from stable_baselines3.common.env_util import make_vec_env
+    from stable_baselines3.common.vec_env import SubprocVecEnv
+    # fresh worker processes must see the registration: the "module:id" form imports sph_gym
+    venv = make_vec_env("sph_gym:sph_gym/WaveMachine-v0", n_envs=2, seed=0,
+                        vec_env_cls=SubprocVecEnv, vec_env_kwargs={"start_method": "forkserver"})
+    obs = venv.reset()
+    obs, r, done, info = venv.step(np.zeros((2, 1), dtype=np.float32))
+    assert obs.shape == (2, 38) and np.isfinite(r).all()
+    venv.close()
+
+
+def test_solver_failure_inside_step_raises():
+    from solver import SimulationError
+    env = gym.make("sph_gym/WaveMachine-v0")
+    env.reset(seed=0)
+    env.unwrapped.sim._v[5, 0] = np.inf
+    with pytest.raises(SimulationError) as e:
+        env.step(np.zeros(1, dtype=np.float32))
+    assert e.value.time > 0 and e.value.step > 0
+
+
+def test_human_render_window(monkeypatch):
+    pytest.importorskip("pygame")
+    monkeypatch.setenv("SDL_VIDEODRIVER", "dummy")
+    env = gym.make("sph_gym/WaveMachine-v0", render_mode="human", episode_seconds=0.1)
+    env.reset(seed=0)
+    env.step(np.zeros(1, dtype=np.float32))        # human mode renders inside step
+    assert env.unwrapped._renderer.window is not None
+    env.close()
