@@ -115,6 +115,8 @@ def dam_break(dim=2, dx=None, column_width=None, column_height=None, tank_length
     (dx = a/20). 3-D default: the paper's square container, 0.6 x 0.6 m, with a
     0.25 x 0.25 x 0.5 m column (31 litres) in the corner, 10,000 particles."""
     _dim(dim)
+    if dim == 2 and width is not None:
+        raise ValueError("width applies to dim=3 only (a 2-D tank has unit span)")
     if dim == 2:
         a = MARTIN_MOYCE_A if column_width is None else column_width
         b = 2 * a if column_height is None else column_height
@@ -253,6 +255,9 @@ def wave_machine(dim=2, dx=None, depth=None, length=None, paddle="piston", perio
         amp = math.atan(half / d)
         reach = Ht * math.tan(amp)
     if motion == "sine":
+        if max_speed is not None or max_accel is not None:
+            raise ValueError("max_speed and max_accel limit a commanded wall; with motion='sine' "
+                             "the wall follows the sine exactly (pass motion='commanded')")
         mot = Sine(amp, T, kind=kind, ramp=ramp)
     else:
         omega = 2 * math.pi / T
