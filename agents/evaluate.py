@@ -5,7 +5,8 @@
 Reads config.json (and vecnormalize.pkl, if any) beside the model, runs N episodes of the
 model and of the baselines (WaveMachine: Biesel sine and zero action; WaveAbsorb: linear
 absorber and zero action) on seeds S..S+N-1, prints mean +- std returns, and writes a
-comparison plot (PNG), the returns (CSV) and a video of the model's first episode.
+comparison plot (PNG), the returns (CSV), the training curve (PNG, from EvalCallback's
+evaluations.npz beside the model) and a video of the model's first episode.
 """
 import argparse
 import csv
@@ -96,6 +97,9 @@ def main(argv=None):
     for name, rs in returns.items():
         print(f"{name:>16}: return {np.mean(rs):8.2f} +- {np.std(rs):6.2f} over {len(rs)} episodes")
     _plot(os.path.join(out, "evaluation.png"), returns, env_id)
+    curve = os.path.join(folder, "evaluations.npz")
+    if os.path.exists(curve):
+        _plot_curve(os.path.join(out, "training_curve.png"), curve, returns, env_id)
     if not args.no_video:
         from solver.io import write_video
         venv = gym.make(env_id, render_mode="rgb_array", **kw)
@@ -119,6 +123,26 @@ def _plot(path, returns, env_id):
     ax.bar(names, m, yerr=s, color=["C0"] + ["C7"] * (len(names) - 1), capsize=4)
     ax.set_ylabel("episode return")
     ax.set_title(f"{env_id}: trained agent vs baselines (same seeds)")
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def _plot_curve(path, npz, returns, env_id):
+    """EvalCallback's log (mean evaluation return against env steps), baselines as lines."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    import numpy as np
+    with np.load(npz) as f:
+        steps, res = f["timesteps"], f["results"]
+    fig, ax = plt.subplots(figsize=(6, 3.5), constrained_layout=True)
+    ax.plot(steps, res.mean(axis=1), "o-", label="agent (EvalCallback)")
+    for k, (name, rs) in enumerate(list(returns.items())[1:]):
+        ax.axhline(np.mean(rs), color=f"C{k + 1}", ls="--", label=name)
+    ax.set_xlabel("environment steps")
+    ax.set_ylabel("episode return")
+    ax.set_title(env_id)
+    ax.legend(fontsize=8)
     fig.savefig(path, dpi=110)
     plt.close(fig)
 
