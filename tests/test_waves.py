@@ -1,12 +1,10 @@
 """Waves: standing-wave period (physics.md section 3) and wavemaker heights against Biesel
 (section 4)."""
-import math
 
-import numpy as np
 import pytest
 
-from solver import Simulation, scenes, theory
-from solver.diagnostics import dominant_period, wave_height
+from solver import Simulation, scenes, theory, validation
+from solver.diagnostics import dominant_period
 
 
 def test_standing_wave_period():
@@ -22,22 +20,11 @@ def test_standing_wave_period():
 
 
 def flume_height(paddle, period, d, dx, stroke_height_ratio=0.08, n_periods=7, probe_depths=3.0):
-    """Run a sine flume; return (measured H at the probe, Biesel H)."""
-    S = theory.stroke_for_height(paddle, stroke_height_ratio * d, period, d)
-    lam = theory.wavelength(period, d)
-    length = probe_depths * d + 0.5 * lam + lam
-    sc = scenes.wave_machine(dim=2, dx=dx, depth=d, length=length, paddle=paddle, period=period,
-                             stroke=S, absorber_length=lam, probes=(probe_depths * d,))
-    sim = Simulation(sc)
-    xp = sc.probes[0]
-    t, eta = [], []
-    while sim.time < n_periods * period:
-        sim.advance(period / 40)
-        t.append(sim.time)
-        eta.append(sim.probe(xp) - d)
-    # window: after the front (group velocity) and the one-period ramp, three periods long
-    t0 = xp / theory.group_velocity(period, d) + 2 * period
-    return wave_height(t, eta, period, t0, t0 + 3 * period), sc.meta["biesel_height"]
+    """Run a sine flume (solver.validation.biesel); return (measured H at the probe, Biesel H)."""
+    r = validation.biesel(paddle, period=period, depth=d, dx=dx,
+                          height_over_depth=stroke_height_ratio, probe_depths=probe_depths,
+                          n_periods=n_periods)
+    return r["value"], r["reference"]
 
 
 # kd ~ 1.4 (T = 1.0 s) and kd ~ 0.8 (T = 1.5 s) in 0.3 m of water
