@@ -67,7 +67,8 @@ def standing_wave(depth=0.5, length=1.0, amplitude=0.02, dx=None, dim=2, physics
 
 def dam_break(dx=None, dim=2, physics=None, shift=0.175):
     """Surge front against Martin & Moyce (1952): RMS of the relative error of Z over the
-    table, simulated T shifted by ``shift`` (the gate opening time)."""
+    table, simulated T shifted by ``shift`` (the gate opening time). Also returns the front
+    series ``T`` (t sqrt(2g/a)) and ``Z`` (x/a), and the column's ``a`` and ``b`` (m)."""
     a = scenes.MARTIN_MOYCE_A
     kw = {} if dim == 2 else {"column_width": a, "column_height": 2 * a,
                               "tank_length": 16 * a, "tank_height": 4 * a, "width": 4 * a}
@@ -83,7 +84,9 @@ def dam_break(dx=None, dim=2, physics=None, shift=0.175):
         Z.append(front_position(sim) / a)
     Zs = np.interp(Tr - shift, T, Z)
     rms = float(np.sqrt(np.mean(((Zs - Zr) / Zr) ** 2)))
-    return {"error": rms, "value": float(Z[-1]), "reference": float(Zr.max()), **_cost(sim, t0, n0)}
+    return {"error": rms, "value": float(Z[-1]), "reference": float(Zr.max()),
+            "T": np.array(T), "Z": np.array(Z), "a": a, "b": sc.meta["column_height"],
+            **_cost(sim, t0, n0)}
 
 
 def hydrostatic(depth=0.3, length=0.6, dx=None, dim=2, physics=None, settle=2.0, measure=2.0):
