@@ -68,9 +68,14 @@ def main(argv=None):
     Algo = {"ppo": PPO, "sac": SAC, "td3": TD3}[cfg["algo"]]
     model = Algo.load(args.model, device="cpu")
     vecnorm = None
-    vn = os.path.join(folder, "vecnormalize.pkl")
-    if cfg.get("normalize") and os.path.exists(vn):
-        with open(vn, "rb") as f:
+    if cfg.get("normalize"):
+        from agents.train import vecnormalize_candidates
+        found = [p for p in vecnormalize_candidates(os.path.abspath(args.model)) if os.path.exists(p)]
+        if not found:
+            raise SystemExit(f"{args.model} was trained with VecNormalize but no statistics were "
+                             f"found beside it (looked for "
+                             f"{[os.path.basename(p) for p in vecnormalize_candidates(args.model)]})")
+        with open(found[0], "rb") as f:
             vecnorm = pickle.load(f)
         vecnorm.training = False
     out = args.out or folder

@@ -21,6 +21,7 @@ import warnings
 from agents import require_sb3
 
 ALGOS = ("ppo", "sac", "td3")
+BEST_VECNORMALIZE = "best_vecnormalize.pkl"   # the statistics best_model.zip was evaluated with
 
 
 def load_hyperparams(algo, env_id):
@@ -49,15 +50,50 @@ def parse(argv=None):
     p.add_argument("--env-kwargs", default="{}", help="JSON dict passed to gym.make")
     p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
                    help="override a hyperparameter (YAML syntax), e.g. --set n_steps=64")
+    p.add_argument("--max-minutes", type=float, default=None,
+                   help="stop training after this much wall time (the model so far is saved)")
+    p.add_argument("--torch-threads", type=int, default=1,
+                   help="torch CPU threads for the learner (default 1: small MLPs gain nothing "
+                        "from more, and the env workers need the cores)")
     p.add_argument("--no-progress", action="store_true")
     a = p.parse_args(argv)
     if a.timesteps < 1:
         p.error("--timesteps must be >= 1")
     if a.n_envs is not None and a.n_envs < 1:
         p.error("--n-envs must be >= 1")
+    if a.max_minutes is not None and not a.max_minutes > 0:
+        p.error("--max-minutes must be > 0")
+    if a.torch_threads < 1:
+        p.error("--torch-threads must be >= 1")
     if a.eval_freq < 1 or a.checkpoint_freq < 1 or a.eval_episodes < 1:
         p.error("--eval-freq, --checkpoint-freq and --eval-episodes must be >= 1")
     return a
+
+
+def schedule(name, value):
+    """A constant, or rl-zoo3's ``lin_<v>``: decays linearly from v to 0 over training."""
+    if isinstance(value, str):
+        if not value.startswith("lin_"):
+            raise SystemExit(f"{name} must be a number or 'lin_<number>', got {value!r}")
+        try:
+            v0 = float(value[4:])
+        except ValueError:
+            raise SystemExit(f"{name} must be a number or 'lin_<number>', got {value!r}")
+        return _Linear(v0)
+    return float(value)
+
+
+class _Linear:
+    """Picklable linear schedule (SB3 passes progress_remaining, 1 -> 0)."""
+
+    def __init__(self, v0):
+        self.v0 = v0
+
+    def __call__(self, progress_remaining):
+        return progress_remaining * self.v0
+
+    def __repr__(self):
+        return f"lin_{self.v0:g}"
 
 
 def make_env_id(env_id):
@@ -69,6 +105,7 @@ def main(argv=None):
     args = parse(argv)
     require_sb3()
     import numpy as np
+    import torch
     import yaml
     from stable_baselines3 import PPO, SAC, TD3
     from stable_baselines3.common.callbacks import CallbackList, CheckpointCallback, EvalCallback
@@ -76,6 +113,7 @@ def main(argv=None):
     from stable_baselines3.common.noise import NormalActionNoise
     from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv, VecNormalize
 
+    torch.set_num_threads(args.torch_threads)
     hp = load_hyperparams(args.algo, args.env)
     for item in args.set:
         if "=" not in item:
@@ -88,6 +126,9 @@ def main(argv=None):
     policy = hp.pop("policy", "MlpPolicy")
     if "policy_kwargs" in hp and isinstance(hp["policy_kwargs"], str):
         hp["policy_kwargs"] = eval(hp["policy_kwargs"], {"__builtins__": {}, "dict": dict})  # noqa: S307
+    for key in ("learning_rate", "clip_range"):
+        if key in hp:
+            hp[key] = schedule(key, hp[key])
     noise_type = hp.pop("noise_type", None)
     noise_std = float(hp.pop("noise_std", 0.1))
     try:
@@ -119,7 +160,7 @@ def main(argv=None):
     if args.resume:
         model = Algo.load(args.resume, env=env, tensorboard_log=tb)
         if normalize:
-            found = [p for p in _vecnormalize_candidates(args.resume) if os.path.exists(p)]
+            found = [p for p in vecnormalize_candidates(args.resume) if os.path.exists(p)]
             if not found:
                 raise SystemExit(f"no VecNormalize statistics found beside {args.resume}")
             env = VecNormalize.load(found[0], env.venv)
@@ -128,10 +169,15 @@ def main(argv=None):
     else:
         model = Algo(policy, env, seed=args.seed, verbose=0, tensorboard_log=tb, **hp)
         reset = True
-    callbacks = CallbackList([
+    cbs = []
+    if args.max_minutes is not None:
+        cbs.append(_WallClockLimit(args.max_minutes * 60.0))
+    callbacks = CallbackList(cbs + [
         EvalCallback(eval_env, n_eval_episodes=args.eval_episodes,
                      eval_freq=max(args.eval_freq // n_envs, 1), best_model_save_path=out,
-                     log_path=out, deterministic=True, verbose=0),
+                     log_path=out, deterministic=True, verbose=0,
+                     callback_on_new_best=_SaveVecNormalize(os.path.join(out, BEST_VECNORMALIZE))
+                     if normalize else None),
         CheckpointCallback(save_freq=max(args.checkpoint_freq // n_envs, 1),
                            save_path=os.path.join(out, "checkpoints"), name_prefix="model",
                            save_vecnormalize=normalize),
@@ -143,6 +189,7 @@ def main(argv=None):
             import tqdm  # noqa: F401
         except ImportError:
             progress = False
+    write_config(out, args, env_kwargs, model, n_envs, normalize, hp, None)   # evaluable mid-run
     t0 = time.perf_counter()
     model.learn(total_timesteps=args.timesteps, callback=callbacks, progress_bar=progress,
                 reset_num_timesteps=reset, tb_log_name=args.algo)
@@ -150,11 +197,7 @@ def main(argv=None):
     model.save(os.path.join(out, "model.zip"))
     if normalize:
         env.save(os.path.join(out, "vecnormalize.pkl"))
-    cfg = {"algo": args.algo, "env": args.env, "env_kwargs": env_kwargs, "seed": args.seed,
-           "timesteps": int(model.num_timesteps), "n_envs": n_envs, "normalize": normalize,
-           "hyperparams": {k: repr(v) for k, v in hp.items()}, "wall_s": wall}
-    with open(os.path.join(out, "config.json"), "w") as f:
-        json.dump(cfg, f, indent=2)
+    write_config(out, args, env_kwargs, model, n_envs, normalize, hp, wall)
     print(f"trained {args.algo} on {args.env}: {model.num_timesteps} steps in {wall:.0f} s "
           f"({model.num_timesteps / max(wall, 1e-9):.0f} steps/s); wrote {out}/model.zip")
     env.close()
@@ -162,10 +205,57 @@ def main(argv=None):
     return 0
 
 
-def _vecnormalize_candidates(model_path):
+def write_config(out, args, env_kwargs, model, n_envs, normalize, hp, wall_s):
+    """config.json beside the models: what agents.evaluate needs to rebuild the env.
+    Written before training (wall_s null) and again after it."""
+    cfg = {"algo": args.algo, "env": args.env, "env_kwargs": env_kwargs, "seed": args.seed,
+           "timesteps": int(model.num_timesteps), "n_envs": n_envs, "normalize": normalize,
+           "hyperparams": {k: repr(v) for k, v in hp.items()}, "wall_s": wall_s,
+           "max_minutes": args.max_minutes, "torch_threads": args.torch_threads}
+    with open(os.path.join(out, "config.json"), "w") as f:
+        json.dump(cfg, f, indent=2)
+
+
+def _WallClockLimit(seconds):
+    from stable_baselines3.common.callbacks import BaseCallback
+
+    class WallClockLimit(BaseCallback):
+        """Stops ``learn`` once ``seconds`` of wall time have passed since training began."""
+
+        def _on_training_start(self):
+            self.t0 = time.perf_counter()
+
+        def _on_step(self):
+            if time.perf_counter() - self.t0 > seconds:
+                print(f"--max-minutes reached after {self.num_timesteps} steps: stopping", flush=True)
+                return False
+            return True
+
+    return WallClockLimit()
+
+
+def _SaveVecNormalize(path):
+    from stable_baselines3.common.callbacks import BaseCallback
+
+    class SaveVecNormalize(BaseCallback):
+        """Saves the training env's VecNormalize statistics beside a new best model."""
+
+        def _on_step(self):
+            vn = self.model.get_vec_normalize_env()
+            if vn is not None:
+                vn.save(path)
+            return True
+
+    return SaveVecNormalize()
+
+
+def vecnormalize_candidates(model_path):
+    """Where the VecNormalize statistics of a model file are, most specific first."""
     d = os.path.dirname(model_path)
     stem = os.path.splitext(os.path.basename(model_path))[0]       # model_2000_steps
     out = [os.path.join(d, "vecnormalize.pkl")]
+    if stem == "best_model":
+        out.insert(0, os.path.join(d, BEST_VECNORMALIZE))
     if stem.endswith("_steps"):
         prefix, n = stem.rsplit("_", 2)[0], stem.rsplit("_", 2)[1]
         out.insert(0, os.path.join(d, f"{prefix}_vecnormalize_{n}_steps.pkl"))

@@ -1,7 +1,8 @@
 """Speed against error for the validation cases, sweeping one setting at a time around a
 base configuration: resolution (3 levels of dx), sound speed (c0 / v_ref = 5, 10, 20), kernel
 (Wendland vs the paper's Mueller set), equation of state (Tait vs the paper's linear form),
-density diffusion (delta-SPH on/off), and 2-D vs 3-D where it applies.
+density diffusion (delta-SPH on/off), the absorbing zone (on; off; off with a tank long
+enough that the reflection misses the measurement), and 2-D vs 3-D where it applies.
 
     python benchmarks/speed_vs_error.py [--quick] [--out benchmarks/results]
 
@@ -41,6 +42,10 @@ def configs(quick):
             out.append((case, "delta=0", {"dx": b, "physics": {"delta": 0.0}}))
             out.append((case, "fast preset", {"dx": dx_levels[case][0],
                                               "physics": {"c0_factor": 5.0, "alpha": 0.05}}))
+            if case in ("piston", "flap"):     # an absorbing zone instead of a long tank
+                out.append((case, "no absorber", {"dx": b, "absorber": False}))
+                out.append((case, "no absorber, long tank", {"dx": b, "absorber": False,
+                                                              "long_tank": True}))
             if case in ("dam_break", "hydrostatic", "standing_wave"):
                 out.append((case, "3-D", {"dx": dx_levels[case][0], "dim": 3}))
     return out

@@ -6,32 +6,47 @@
 ``TAIT``: ``p = B ((rho/rho0)^gamma - 1)``, ``B = rho0 c0^2 / gamma``, ``gamma = 7``
 (Becker & Teschner 2007, the paper's reference [1]; Monaghan 1994).
 
-Both have ``dp/drho = c0^2`` at ``rho0``.
+Both have ``dp/drho = c0^2`` at ``rho0``. The simulation floors either at
+``tension_floor`` (the tension of a 2 % density deficit).
 """
 import numpy as np
-from numba import njit
+from numba import njit, prange
 
 LINEAR = 0
 TAIT = 1
 EOS = {"linear": LINEAR, "tait": TAIT}
+TENSION_DEFICIT = 0.02   # density deficit (fraction of rho0) whose tension is the most allowed
 
 
 @njit(cache=True, inline="always")
 def pressure(eos, rho, rho0, c0, gamma):
     if eos == TAIT:
         B = rho0 * c0 * c0 / gamma
-        return B * ((rho / rho0) ** gamma - 1.0)
+        r = rho / rho0
+        if gamma == 7.0:             # the usual exponent: 4 multiplications instead of pow
+            r2 = r * r
+            return B * (r2 * r2 * r2 * r - 1.0)
+        return B * (r ** gamma - 1.0)
     return c0 * c0 * (rho - rho0)
 
 
-@njit(cache=True)
-def pressure_all(eos, rho, rho0, c0, gamma, clamp_negative, p):
-    """p[i] = pressure(rho[i]); negative pressure clamped to 0 if ``clamp_negative``."""
-    for i in range(rho.shape[0]):
+@njit(cache=True, parallel=True)
+def pressure_all(eos, rho, rho0, c0, gamma, p_min, p):
+    """p[i] = max(pressure(rho[i]), p_min): the tension cut-off (``Simulation`` sets
+    p_min = ``tension_floor``; 0 with density summation)."""
+    for i in prange(rho.shape[0]):
         pi = pressure(eos, rho[i], rho0, c0, gamma)
-        if clamp_negative and pi < 0.0:
-            pi = 0.0
-        p[i] = pi
+        p[i] = max(pi, p_min)
+
+
+def tension_floor(rho0, c0, deficit=TENSION_DEFICIT):
+    """The most tension the fluid may carry (Pa, negative): that of a density ``deficit``
+    below rho0, -deficit rho0 c0^2. Weakly compressible SPH has no cavitation: an isolated
+    splash particle's continuity density can fall to a fraction of rho0, and the Tait
+    tension, up to -rho0 c0^2 / gamma, then pulls it back at several times c0 (2-D dam break
+    into the far wall at a/dx = 12; a 3-D splash glued to a side wall). The floor keeps the
+    tension of the bulk (density errors of ~1 %) and caps the rest."""
+    return -deficit * rho0 * c0 * c0
 
 
 def density_from_pressure(eos, p, rho0, c0, gamma):

@@ -19,10 +19,10 @@ import math
 import numpy as np
 from numba import njit, prange
 
-from .eos import pressure_all
-from .neighbors import permute, permute_rows, sort_by_cell
+from .eos import pressure, pressure_all
+from .neighbors import permute, permute_rows, slab_starts, sort_by_cell
 from .physics import P_C0, P_GAMMA, P_MASS, P_RHO0, density_rate, density_summation, forces
-from .walls import collide
+from .walls import collide_one
 
 # the stats vector the step kernels fill
 S_VMAX, S_AMAX, S_NHIT, S_WALL_POWER, S_IMPULSE_WORK, S_BAD, S_ABSORBED, N_STATS = range(8)
@@ -43,65 +43,13 @@ def time_step(h, c0, v_max, a_max, nu, cfl=CFL):
     return limits[name], name
 
 
-# the O(N) loops stay serial: a parallel launch costs more than they do at flume sizes
-@njit(cache=True)
-def _kick(v, a, half_dt, dim):
-    for i in range(v.shape[0]):
-        for d in range(dim):
-            v[i, d] += half_dt * a[i, d]
-
-
-@njit(cache=True)
-def _drift(x, v, dt, dim):
-    for i in range(x.shape[0]):
-        for d in range(dim):
-            x[i, d] += dt * v[i, d]
-
-
-@njit(cache=True)
-def _absorb(x, v, absorber, dt, dim, mass):
-    """Relaxation zone: v *= exp(-sigma(x) dt), sigma = sigma_max ((x - x0)/(x1 - x0))^2.
-    Returns the kinetic energy removed."""
-    x0 = absorber[0]
-    x1 = absorber[1]
-    smax = absorber[2]
-    removed = 0.0
-    if smax <= 0.0:
-        return 0.0
-    for i in range(x.shape[0]):
-        if x[i, 0] > x0:
-            q = min((x[i, 0] - x0) / (x1 - x0), 1.0)
-            f = math.exp(-smax * q * q * dt)
-            v2 = 0.0
-            for d in range(dim):
-                v2 += v[i, d] * v[i, d]
-                v[i, d] *= f
-            removed += 0.5 * mass * v2 * (1.0 - f * f)
-    return removed
-
-
-@njit(cache=True)
-def _check(x, v, rho, tank_lo, tank_hi, dim, margin):
-    """Index of the first particle with a non-finite state or outside the tank, else -1.
-    The vertical top is open (a splash may rise above the walls)."""
-    for i in range(x.shape[0]):
-        if not math.isfinite(rho[i]):
-            return i
-        for d in range(dim):
-            if not (math.isfinite(x[i, d]) and math.isfinite(v[i, d])):
-                return i
-            if x[i, d] < tank_lo[d] - margin:
-                return i
-            if d < dim - 1 and x[i, d] > tank_hi[d] + margin:
-                return i
-    return -1
-
-
 @njit(cache=True)
 def sort_state(x, v, rho, drho, a, pid, lo, inv_cell, ncell, dim, cell_of, cell_start, order,
-               buf2, buf1, ibuf):
-    """Counting-sort the particles by cell and reorder the state arrays to match."""
+               buf2, buf1, ibuf, slab):
+    """Counting-sort the particles by cell, reorder the state arrays to match, and find the
+    slabs' index ranges."""
     sort_by_cell(x, lo, inv_cell, ncell, dim, cell_of, cell_start, order)
+    slab_starts(cell_start, ncell, slab)
     permute_rows(x, order, buf2)
     permute_rows(v, order, buf2)
     permute_rows(a, order, buf2)
@@ -111,65 +59,108 @@ def sort_state(x, v, rho, drho, a, pid, lo, inv_cell, ncell, dim, cell_of, cell_
 
 
 @njit(cache=True)
-def evaluate(x, v, rho, p, nbr, nnbr, dim, kernel, kc, prm, planes, tabs, eos, clamp, a,
+def evaluate(x, v, rho, p, nbr, nnbr, slab, dim, kernel, kc, prm, planes, tabs, eos, p_min, a,
              wall_power):
     """Pressure from density, then the accelerations."""
-    pressure_all(eos, rho, prm[P_RHO0], prm[P_C0], prm[P_GAMMA], clamp, p)
-    forces(x, v, rho, p, nbr, nnbr, dim, kernel, kc, prm, planes, tabs, a, wall_power)
+    pressure_all(eos, rho, prm[P_RHO0], prm[P_C0], prm[P_GAMMA], p_min, p)
+    forces(x, v, rho, p, nbr, nnbr, slab, dim, kernel, kc, prm, planes, tabs, a, wall_power)
 
 
-@njit(cache=True)
+@njit(cache=True, parallel=True)
 def kick_drift(x, v, a, x_ref, dt, dim, planes, s_min, c_r, mass, stats):
-    """Half kick, drift, collisions with the planes (already at t + dt). Returns the largest
-    displacement since the last neighbour-list build."""
-    _kick(v, a, 0.5 * dt, dim)
-    _drift(x, v, dt, dim)
-    iw = np.zeros(1)
-    stats[S_NHIT] = collide(x, v, planes, dim, s_min, c_r, mass, dt, iw)
-    stats[S_IMPULSE_WORK] = iw[0]
+    """Half kick, drift, collisions with the planes (already at t + dt), in one parallel
+    pass. Returns the largest displacement since the last neighbour-list build."""
+    half = 0.5 * dt
     d2max = 0.0
-    for i in range(x.shape[0]):
+    n_hit = 0
+    work = 0.0
+    for i in prange(x.shape[0]):
+        for d in range(dim):
+            v[i, d] += half * a[i, d]
+            x[i, d] += dt * v[i, d]
+        h, w = collide_one(x, v, i, planes, dim, s_min, c_r, mass)
+        n_hit += h
+        work += w
         d2 = 0.0
         for d in range(dim):
             t = x[i, d] - x_ref[i, d]
             d2 += t * t
         d2max = max(d2max, d2)
+    stats[S_NHIT] = n_hit
+    stats[S_IMPULSE_WORK] = work
     return math.sqrt(d2max)
 
 
-@njit(cache=True)
-def density_force_kick(x, v, rho, drho, a, p, wall_power, nbr, nnbr, dt, dim, kernel, kc, prm,
-                       planes, tabs, eos, clamp, summation, absorber, tank_lo, tank_hi, margin,
-                       stats):
-    """Density at the new positions, forces, half kick, absorber, divergence checks."""
-    if summation:
-        density_summation(x, nbr, nnbr, dim, kernel, kc, prm, planes, tabs, rho)
-    else:
-        density_rate(x, v, rho, nbr, nnbr, dim, kernel, kc, prm, planes, tabs, drho)
-        for i in range(x.shape[0]):
-            rho[i] += dt * drho[i]
-    evaluate(x, v, rho, p, nbr, nnbr, dim, kernel, kc, prm, planes, tabs, eos, clamp, a,
-             wall_power)
-    _kick(v, a, 0.5 * dt, dim)
-    stats[S_ABSORBED] = _absorb(x, v, absorber, dt, dim, prm[P_MASS])
-    summarize(v, a, wall_power, dim, stats)
-    stats[S_BAD] = _check(x, v, rho, tank_lo, tank_hi, dim, margin)
+@njit(cache=True, parallel=True)
+def update_density_pressure(rho, drho, dt, eos, rho0, c0, gamma, p_min, p):
+    """rho += dt drho and p = max(EOS(rho), p_min), in one parallel pass."""
+    for i in prange(rho.shape[0]):
+        r = rho[i] + dt * drho[i]
+        rho[i] = r
+        p[i] = max(pressure(eos, r, rho0, c0, gamma), p_min)
 
 
-@njit(cache=True)
-def summarize(v, a, wall_power, dim, stats):
+@njit(cache=True, parallel=True)
+def kick_absorb_check(x, v, a, rho, wall_power, absorber, dt, dim, mass, tank_lo, tank_hi,
+                      margin, stats):
+    """Closing half kick, the absorbing zone (v *= exp(-sigma(x) dt), sigma = sigma_max
+    ((x - x0)/(x1 - x0))^2), the step's statistics and the divergence check (first particle
+    with a non-finite state or outside the tank; the vertical top is open), in one parallel
+    pass. The state update is per particle, so it is the same for any thread count."""
+    n = x.shape[0]
+    half = 0.5 * dt
+    x0 = absorber[0]
+    x1 = absorber[1]
+    smax = absorber[2]
+    removed = 0.0
     vmax2 = 0.0
     amax2 = 0.0
     power = 0.0
-    for i in range(v.shape[0]):
+    bad = n
+    for i in prange(n):
         s_v = 0.0
         s_a = 0.0
         for d in range(dim):
-            s_v += v[i, d] * v[i, d]
+            v[i, d] += half * a[i, d]
             s_a += a[i, d] * a[i, d]
+        if smax > 0.0 and x[i, 0] > x0:
+            q = min((x[i, 0] - x0) / (x1 - x0), 1.0)
+            f = math.exp(-smax * q * q * dt)
+            v2 = 0.0
+            for d in range(dim):
+                v2 += v[i, d] * v[i, d]
+                v[i, d] *= f
+            removed += 0.5 * mass * v2 * (1.0 - f * f)
+        ok = math.isfinite(rho[i])
+        for d in range(dim):
+            s_v += v[i, d] * v[i, d]
+            ok = ok and math.isfinite(x[i, d]) and math.isfinite(v[i, d])
+            ok = ok and x[i, d] >= tank_lo[d] - margin
+            if d < dim - 1:
+                ok = ok and x[i, d] <= tank_hi[d] + margin
+        if not ok:
+            bad = min(bad, i)
         vmax2 = max(vmax2, s_v)
         amax2 = max(amax2, s_a)
         power += wall_power[i]
+    stats[S_ABSORBED] = removed
     stats[S_VMAX] = math.sqrt(vmax2)
     stats[S_AMAX] = math.sqrt(amax2)
     stats[S_WALL_POWER] = power
+    stats[S_BAD] = bad if bad < n else -1
+
+
+@njit(cache=True)
+def density_force_kick(x, v, rho, drho, a, p, wall_power, nbr, nnbr, slab, dt, dim, kernel, kc, prm,
+                       planes, tabs, eos, p_min, summation, absorber, tank_lo, tank_hi, margin,
+                       stats):
+    """Density at the new positions, pressure, forces, half kick, absorber, divergence checks."""
+    if summation:
+        density_summation(x, nbr, nnbr, slab, dim, kernel, kc, prm, planes, tabs, rho)
+        pressure_all(eos, rho, prm[P_RHO0], prm[P_C0], prm[P_GAMMA], p_min, p)
+    else:
+        density_rate(x, v, rho, nbr, nnbr, slab, dim, kernel, kc, prm, planes, tabs, drho)
+        update_density_pressure(rho, drho, dt, eos, prm[P_RHO0], prm[P_C0], prm[P_GAMMA], p_min, p)
+    forces(x, v, rho, p, nbr, nnbr, slab, dim, kernel, kc, prm, planes, tabs, a, wall_power)
+    kick_absorb_check(x, v, a, rho, wall_power, absorber, dt, dim, prm[P_MASS], tank_lo, tank_hi,
+                      margin, stats)

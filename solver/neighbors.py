@@ -8,9 +8,13 @@ memory. The 2-D grid is stored as a 3-D grid with one cell across (ny = 1), so o
 serves both dimensions. Positions outside the domain are clamped to the border cells, which
 keeps the search correct (only slower) for a particle flung out of the usual domain.
 
-The grid builds Verlet lists of radius H + skin, rebuilt (with the reorder) only when some
-particle has moved more than skin/2 since the last build, so most steps loop over listed
-neighbours only.
+The grid builds *half* Verlet lists of radius H + skin -- particle i lists only the j > i
+within reach, and the pair loops add each pair's terms to both particles -- rebuilt (with
+the reorder) only when some particle has moved more than skin/2 since the last build. Cells
+are ordered with x slowest, so the index range of a slab of ``SLAB_COLUMNS`` cell columns
+across x is contiguous, and a pair (i, j > i) lies in i's slab or the next one: the pair
+loops run the even slabs in parallel, then the odd ones, with no two threads writing the
+same particle and the same summation order for any thread count (``slab_starts``).
 
 The source paper's spatial hash (its eq. 22) serves unbounded domains; our tanks are bounded,
 where a dense grid is faster and needs no hash collisions handling.
@@ -20,7 +24,8 @@ from numba import njit, prange
 
 
 REACH = 2       # neighbour cells on each side
-CELL_FRACTION = 0.5   # cell side over H (at least)
+CELL_FRACTION = 0.5   # cell side over the list radius H + skin (at least)
+SLAB_COLUMNS = REACH  # cell columns per slab: a pair reaches at most into the next slab
 
 
 @njit(cache=True, inline="always")
@@ -49,7 +54,7 @@ def sort_by_cell(x, lo, inv_cell, ncell, dim, cell_of, cell_start, order):
     cell_start[:] = 0
     for i in range(n):
         ix, iy, iz = cell_coords(x[i], lo, inv_cell, ncell, dim)
-        c = ix + ncell[0] * (iy + ncell[1] * iz)
+        c = iz + ncell[2] * (iy + ncell[1] * ix)      # x slowest: slabs are contiguous
         cell_of[i] = c
         cell_start[c + 1] += 1
     for c in range(nc):
@@ -80,23 +85,39 @@ def permute(a, order, buf):
     a[:] = buf
 
 
-def grid_shape(lo, hi, H, dim):
-    """Cells per axis ``(nx, ny, nz)`` and inverse cell sizes for a domain [lo, hi] and support H.
+def grid_shape(lo, hi, r_list, dim):
+    """Cells per axis ``(nx, ny, nz)`` and inverse cell sizes for a domain [lo, hi] and Verlet
+    list radius r_list (H + skin).
 
-    Cell sides are ``extent / n >= CELL_FRACTION * H``; in 2-D ``ny = 1``."""
+    Cell sides are ``extent / n >= CELL_FRACTION * r_list``, so REACH cells hold every
+    particle within r_list; in 2-D ``ny = 1``."""
     ext = np.asarray(hi, float) - np.asarray(lo, float)
-    n = np.maximum(1, np.floor(ext / (CELL_FRACTION * H)).astype(np.int64))
+    n = np.maximum(1, np.floor(ext / (CELL_FRACTION * r_list)).astype(np.int64))
     inv = n / ext
     if dim == 2:
         return np.array([n[0], 1, n[1]], dtype=np.int64), np.array([inv[0], 1.0, inv[1]])
     return n.astype(np.int64), inv.astype(np.float64)
 
 
+@njit(cache=True)
+def slab_starts(cell_start, ncell, slab):
+    """slab[k] = first particle index of slab k (cell columns [k, k+1) x SLAB_COLUMNS along x);
+    slab[-1] = N. Call after ``sort_by_cell``."""
+    col = ncell[1] * ncell[2]
+    ns = slab.shape[0] - 1
+    for k in range(ns + 1):
+        slab[k] = cell_start[min(k * SLAB_COLUMNS, ncell[0]) * col]
+
+
+def n_slabs(ncell):
+    return (int(ncell[0]) + SLAB_COLUMNS - 1) // SLAB_COLUMNS
+
+
 @njit(cache=True, parallel=True)
 def build_verlet(x, cell_start, lo, inv_cell, ncell, dim, r_list, nbr, nnbr):
-    """Verlet lists: for each particle, the particles within ``r_list`` (= H + skin), from
-    the cell grid. Returns the largest count; when it exceeds ``nbr.shape[1]`` the lists are
-    incomplete and the caller must enlarge ``nbr`` and rebuild."""
+    """Half Verlet lists: for each particle i, the particles j > i within ``r_list``
+    (= H + skin), from the cell grid. Returns the largest count; when it exceeds
+    ``nbr.shape[1]`` the lists are incomplete and the caller must enlarge ``nbr`` and rebuild."""
     n = x.shape[0]
     cap = nbr.shape[1]
     r2max = r_list * r_list
@@ -105,20 +126,18 @@ def build_verlet(x, cell_start, lo, inv_cell, ncell, dim, r_list, nbr, nnbr):
     for i in prange(n):
         cnt = 0
         cx, cy, cz = cell_coords(x[i], lo, inv_cell, ncell, dim)
-        for ddz in range(-REACH, REACH + 1):
-            kz = cz + ddz
-            if kz < 0 or kz >= ncell[2]:
+        for ddx in range(0, REACH + 1):          # j > i lies in this column or later ones
+            kx = cx + ddx
+            if kx >= ncell[0]:
                 continue
             for ddy in range(dy_lo, dy_hi + 1):
                 ky = cy + ddy
                 if ky < 0 or ky >= ncell[1]:
                     continue
-                row = ncell[0] * (ky + ncell[1] * kz)
-                c_lo = max(cx - REACH, 0)
-                c_hi = min(cx + REACH, ncell[0] - 1)
-                for j in range(cell_start[row + c_lo], cell_start[row + c_hi + 1]):
-                    if j == i:
-                        continue
+                row = ncell[2] * (ky + ncell[1] * kx)
+                c_lo = max(cz - REACH, 0)
+                c_hi = min(cz + REACH, ncell[2] - 1)
+                for j in range(max(cell_start[row + c_lo], i + 1), cell_start[row + c_hi + 1]):
                     rr = 0.0
                     for d in range(dim):
                         t = x[i, d] - x[j, d]

@@ -1,8 +1,10 @@
 """Particle interactions: continuity (or summation) density, symmetric pressure force,
 artificial and laminar viscosity, density diffusion, gravity, and the plane-wall terms.
 
-Two neighbour passes per step (gather form: parallel over i, deterministic for any thread
-count). ``density_rate`` gives drho/dt from the half-step velocities, so the density can be
+Two neighbour passes per step over half lists (each pair once, its terms added to both
+particles: half the pair work of gather loops). The passes run the even slabs of the cell
+grid in parallel, then the odd ones (``neighbors.slab_starts``): no two threads write the same
+particle, and the summation order is the same for any thread count. ``density_rate`` gives drho/dt from the half-step velocities, so the density can be
 advanced *before* the pressure is needed -- the density then plays the role of a position in
 the leapfrog and the acoustic mode is integrated symplectically (one fused pass with a density
 predictor was found to be unstable without diffusion: the explicit-midpoint amplification
@@ -56,7 +58,7 @@ def _near_planes(planes, x, dim, H):
 
 
 @njit(cache=True, parallel=True, fastmath=FASTMATH)
-def density_rate(x, v, rho, nbr, nnbr, dim, kernel, kc, prm, planes, tabs, drho_out):
+def density_rate(x, v, rho, nbr, nnbr, slab, dim, kernel, kc, prm, planes, tabs, drho_out):
     """drho/dt: continuity with density diffusion, plus the walls' continuity terms."""
     n = x.shape[0]
     H = prm[P_H]
@@ -71,55 +73,65 @@ def density_rate(x, v, rho, nbr, nnbr, dim, kernel, kc, prm, planes, tabs, drho_
     hyd = rho0 * g / (c0 * c0)      # hydrostatic density gradient (kg/m^4)
     nplanes = planes.shape[0]
     inv_rho = np.empty(n)
-    for i in range(n):
-        inv_rho[i] = 1.0 / rho[i]
     for i in prange(n):
-        dr = 0.0
-        rhoi = rho[i]
-        xi0 = x[i, 0]
-        xi1 = x[i, 1]
-        xi2 = x[i, 2] if dim == 3 else 0.0
-        vi0 = v[i, 0]
-        vi1 = v[i, 1]
-        vi2 = v[i, 2] if dim == 3 else 0.0
-        for jj in range(nnbr[i]):
-            j = nbr[i, jj]
-            r0 = xi0 - x[j, 0]
-            r1 = xi1 - x[j, 1]
-            r2 = (xi2 - x[j, 2]) if dim == 3 else 0.0
-            rr = r0 * r0 + r1 * r1 + r2 * r2
-            if rr >= H2:
-                continue
-            f = kernel_f(kernel, math.sqrt(rr), H, kc)       # grad_i W = -f r_ij
-            vr = (vi0 - v[j, 0]) * r0 + (vi1 - v[j, 1]) * r1
-            if dim == 3:
-                vr += (vi2 - v[j, 2]) * r2
-            dr -= m * f * vr
-            if delta > 0.0:
-                rz = r1 if dim == 2 else r2                  # z_i - z_j
-                dr += dcoef * (rho[j] - rhoi - hyd * rz) * f * inv_rho[j]
-        n_near = 0
-        for k in range(nplanes):
-            s = signed_distance(planes, k, x[i], dim)
-            if not (s < H):      # (also skips NaN)
-                continue
-            n_near += 1
-            w0, w1, w2 = wall_velocity(planes, k, x[i], dim)
-            # 2-D planes carry a zero third normal component, so 3-term dots are exact
-            vn = ((vi0 - w0) * planes[k, N0] + (vi1 - w1) * planes[k, N0 + 1]
-                  + (vi2 - w2) * planes[k, N0 + 2])
-            dr -= rhoi * table_lookup(tabs, LAM, s, H) * vn
-        if n_near >= 2:
-            acc = np.zeros(5)
-            near = _near_planes(planes, x[i], dim, H)
-            corner_terms(planes, near, near.shape[0], x[i], dim, H,
-                         prm[P_DX], kernel, kc, g, vi0, vi1, vi2, rhoi, 0.0, acc)
-            dr += acc[0]
-        drho_out[i] = dr
+        inv_rho[i] = 1.0 / rho[i]
+        drho_out[i] = 0.0
+    nsl = slab.shape[0] - 1
+    for color in range(2):
+        for k in prange((nsl - color + 1) // 2):
+            sl = color + 2 * k
+            for i in range(slab[sl], slab[sl + 1]):
+                dr = 0.0
+                rhoi = rho[i]
+                xi0 = x[i, 0]
+                xi1 = x[i, 1]
+                xi2 = x[i, 2] if dim == 3 else 0.0
+                vi0 = v[i, 0]
+                vi1 = v[i, 1]
+                vi2 = v[i, 2] if dim == 3 else 0.0
+                for jj in range(nnbr[i]):
+                    j = nbr[i, jj]
+                    r0 = xi0 - x[j, 0]
+                    r1 = xi1 - x[j, 1]
+                    r2 = (xi2 - x[j, 2]) if dim == 3 else 0.0
+                    rr = r0 * r0 + r1 * r1 + r2 * r2
+                    if rr >= H2:
+                        continue
+                    f = kernel_f(kernel, math.sqrt(rr), H, kc)       # grad_i W = -f r_ij
+                    vr = (vi0 - v[j, 0]) * r0 + (vi1 - v[j, 1]) * r1
+                    if dim == 3:
+                        vr += (vi2 - v[j, 2]) * r2
+                    cont = m * f * vr                    # the same for i and j
+                    dj = -cont
+                    dr -= cont
+                    if delta > 0.0:
+                        rz = r1 if dim == 2 else r2                  # z_i - z_j
+                        diff = rho[j] - rhoi - hyd * rz
+                        dr += dcoef * diff * f * inv_rho[j]
+                        dj -= dcoef * diff * f * inv_rho[i]
+                    drho_out[j] += dj
+                n_near = 0
+                for kp in range(nplanes):
+                    s = signed_distance(planes, kp, x[i], dim)
+                    if not (s < H):      # (also skips NaN)
+                        continue
+                    n_near += 1
+                    w0, w1, w2 = wall_velocity(planes, kp, x[i], dim)
+                    # 2-D planes carry a zero third normal component, so 3-term dots are exact
+                    vn = ((vi0 - w0) * planes[kp, N0] + (vi1 - w1) * planes[kp, N0 + 1]
+                          + (vi2 - w2) * planes[kp, N0 + 2])
+                    dr -= rhoi * table_lookup(tabs, LAM, s, H) * vn
+                if n_near >= 2:
+                    acc = np.zeros(5)
+                    near = _near_planes(planes, x[i], dim, H)
+                    corner_terms(planes, near, near.shape[0], x[i], dim, H,
+                                 prm[P_DX], kernel, kc, g, vi0, vi1, vi2, rhoi, 0.0, acc)
+                    dr += acc[0]
+                drho_out[i] += dr
 
 
 @njit(cache=True, parallel=True, fastmath=FASTMATH)
-def forces(x, v, rho, p, nbr, nnbr, dim, kernel, kc, prm, planes, tabs, a_out, wall_power):
+def forces(x, v, rho, p, nbr, nnbr, slab, dim, kernel, kc, prm, planes, tabs, a_out, wall_power):
     """Accelerations: pressure, artificial and laminar viscosity, gravity, walls.
     ``wall_power[i]`` receives the power the walls' pressure terms put into particle i (W)."""
     n = x.shape[0]
@@ -137,94 +149,114 @@ def forces(x, v, rho, p, nbr, nnbr, dim, kernel, kc, prm, planes, tabs, a_out, w
     nplanes = planes.shape[0]
     pr2 = np.empty(n)
     inv_rho = np.empty(n)
-    for i in range(n):
+    for i in prange(n):
         inv_rho[i] = 1.0 / rho[i]
         pr2[i] = p[i] * inv_rho[i] * inv_rho[i]
-    for i in prange(n):
-        ax = 0.0
-        ay = 0.0
-        az = 0.0
-        rhoi = rho[i]
-        pi_r2 = pr2[i]
-        xi0 = x[i, 0]
-        xi1 = x[i, 1]
-        xi2 = x[i, 2] if dim == 3 else 0.0
-        vi0 = v[i, 0]
-        vi1 = v[i, 1]
-        vi2 = v[i, 2] if dim == 3 else 0.0
-        for jj in range(nnbr[i]):
-            j = nbr[i, jj]
-            r0 = xi0 - x[j, 0]
-            r1 = xi1 - x[j, 1]
-            r2 = (xi2 - x[j, 2]) if dim == 3 else 0.0
-            rr = r0 * r0 + r1 * r1 + r2 * r2
-            if rr >= H2:
-                continue
-            r = math.sqrt(rr)
-            f = kernel_f(kernel, r, H, kc)       # grad_i W = -f r_ij
-            v0 = vi0 - v[j, 0]
-            v1 = vi1 - v[j, 1]
-            v2 = (vi2 - v[j, 2]) if dim == 3 else 0.0
-            vr = v0 * r0 + v1 * r1 + v2 * r2
-            coef = pi_r2 + pr2[j]
-            if vr < 0.0:
-                mu = hs * vr / (rr + eps)
-                coef -= 2.0 * alpha * c0 * mu / (rhoi + rho[j])
-            # a -= m coef grad W = + m coef f r_ij
-            sc = m * coef * f
-            ax += sc * r0
-            ay += sc * r1
-            az += sc * r2
-            if nu > 0.0:
-                lw = nu * m * inv_rho[j] * kernel_lap(kernel, r, H, kc)
-                ax -= lw * v0
-                ay -= lw * v1
-                az -= lw * v2
-        # --- plane walls (analytic half-space continuation, walls.py) ---
-        pw = 0.0
-        n_near = 0
-        for k in range(nplanes):
-            s = signed_distance(planes, k, x[i], dim)
-            if not (s < H):      # (also skips NaN)
-                continue
-            n_near += 1
-            w0, w1, w2 = wall_velocity(planes, k, x[i], dim)
-            vn = ((vi0 - w0) * planes[k, N0] + (vi1 - w1) * planes[k, N0 + 1]
-                  + (vi2 - w2) * planes[k, N0 + 2])
-            # G = (a_w.n) n - g: the ghost region's hydrostatic pressure gradient
-            G_n = wall_accel_n(planes, k, x[i], dim) + g * planes[k, N0 + zi]
-            an = 2.0 * pi_r2 * rhoi * table_lookup(tabs, LAM, s, H) + G_n * table_lookup(tabs, PSI, s, H)
-            if vn < 0.0:
-                an -= alpha_w * c0 * hs * hs * 2.0 * vn * table_lookup(tabs, THETA, s, H)
-            # tangential part of G is that of -g: g e_z - (g n_z) n
-            psit = table_lookup(tabs, PSIT, s, H)
-            gt = g * planes[k, N0 + zi]
-            ax += (an - psit * gt) * planes[k, N0]
-            ay += (an - psit * gt) * planes[k, N0 + 1]
-            az += (an - psit * gt) * planes[k, N0 + 2]
-            if dim == 2:
-                ay += psit * g
-            else:
-                az += psit * g
-            pw += m * an * (planes[k, N0] * w0 + planes[k, N0 + 1] * w1 + planes[k, N0 + 2] * w2)
-        if n_near >= 2:
-            acc = np.zeros(5)
-            near = _near_planes(planes, x[i], dim, H)
-            corner_terms(planes, near, near.shape[0], x[i], dim, H,
-                         prm[P_DX], kernel, kc, g, vi0, vi1, vi2, rhoi, p[i], acc)
-            ax += acc[1]
-            ay += acc[2]
-            az += acc[3]
-        wall_power[i] = pw
-        a_out[i, 0] = ax
-        a_out[i, 1] = ay
-        if dim == 3:
-            a_out[i, 2] = az
-        a_out[i, zi] -= g
+        for d in range(dim):
+            a_out[i, d] = 0.0
+    nsl = slab.shape[0] - 1
+    for color in range(2):
+        for k in prange((nsl - color + 1) // 2):
+            sl = color + 2 * k
+            for i in range(slab[sl], slab[sl + 1]):
+                ax = 0.0
+                ay = 0.0
+                az = 0.0
+                rhoi = rho[i]
+                pi_r2 = pr2[i]
+                xi0 = x[i, 0]
+                xi1 = x[i, 1]
+                xi2 = x[i, 2] if dim == 3 else 0.0
+                vi0 = v[i, 0]
+                vi1 = v[i, 1]
+                vi2 = v[i, 2] if dim == 3 else 0.0
+                for jj in range(nnbr[i]):
+                    j = nbr[i, jj]
+                    r0 = xi0 - x[j, 0]
+                    r1 = xi1 - x[j, 1]
+                    r2 = (xi2 - x[j, 2]) if dim == 3 else 0.0
+                    rr = r0 * r0 + r1 * r1 + r2 * r2
+                    if rr >= H2:
+                        continue
+                    r = math.sqrt(rr)
+                    f = kernel_f(kernel, r, H, kc)       # grad_i W = -f r_ij
+                    v0 = vi0 - v[j, 0]
+                    v1 = vi1 - v[j, 1]
+                    v2 = (vi2 - v[j, 2]) if dim == 3 else 0.0
+                    vr = v0 * r0 + v1 * r1 + v2 * r2
+                    coef = pi_r2 + pr2[j]
+                    if vr < 0.0:
+                        mu = hs * vr / (rr + eps)
+                        coef -= 2.0 * alpha * c0 * mu / (rhoi + rho[j])
+                    # a_i -= m coef grad_i W = + m coef f r_ij; a_j gets the opposite
+                    sc = m * coef * f
+                    ax += sc * r0
+                    ay += sc * r1
+                    az += sc * r2
+                    bx = -sc * r0
+                    by = -sc * r1
+                    bz = -sc * r2
+                    if nu > 0.0:
+                        lw = nu * m * kernel_lap(kernel, r, H, kc)
+                        li = lw * inv_rho[j]
+                        lj = lw * inv_rho[i]
+                        ax -= li * v0
+                        ay -= li * v1
+                        az -= li * v2
+                        bx += lj * v0
+                        by += lj * v1
+                        bz += lj * v2
+                    a_out[j, 0] += bx
+                    a_out[j, 1] += by
+                    if dim == 3:
+                        a_out[j, 2] += bz
+                # --- plane walls (analytic half-space continuation, walls.py) ---
+                pw = 0.0
+                n_near = 0
+                for kp in range(nplanes):
+                    s = signed_distance(planes, kp, x[i], dim)
+                    if not (s < H):      # (also skips NaN)
+                        continue
+                    n_near += 1
+                    w0, w1, w2 = wall_velocity(planes, kp, x[i], dim)
+                    vn = ((vi0 - w0) * planes[kp, N0] + (vi1 - w1) * planes[kp, N0 + 1]
+                          + (vi2 - w2) * planes[kp, N0 + 2])
+                    # G = (a_w.n) n - g: the ghost region's hydrostatic pressure gradient
+                    G_n = wall_accel_n(planes, kp, x[i], dim) + g * planes[kp, N0 + zi]
+                    an = (2.0 * pi_r2 * rhoi * table_lookup(tabs, LAM, s, H)
+                          + G_n * table_lookup(tabs, PSI, s, H))
+                    if vn < 0.0:
+                        an -= alpha_w * c0 * hs * hs * 2.0 * vn * table_lookup(tabs, THETA, s, H)
+                    # tangential part of G is that of -g: g e_z - (g n_z) n
+                    psit = table_lookup(tabs, PSIT, s, H)
+                    gt = g * planes[kp, N0 + zi]
+                    ax += (an - psit * gt) * planes[kp, N0]
+                    ay += (an - psit * gt) * planes[kp, N0 + 1]
+                    az += (an - psit * gt) * planes[kp, N0 + 2]
+                    if dim == 2:
+                        ay += psit * g
+                    else:
+                        az += psit * g
+                    pw += m * an * (planes[kp, N0] * w0 + planes[kp, N0 + 1] * w1
+                                    + planes[kp, N0 + 2] * w2)
+                if n_near >= 2:
+                    acc = np.zeros(5)
+                    near = _near_planes(planes, x[i], dim, H)
+                    corner_terms(planes, near, near.shape[0], x[i], dim, H,
+                                 prm[P_DX], kernel, kc, g, vi0, vi1, vi2, rhoi, p[i], acc)
+                    ax += acc[1]
+                    ay += acc[2]
+                    az += acc[3]
+                wall_power[i] = pw
+                a_out[i, 0] += ax
+                a_out[i, 1] += ay
+                if dim == 3:
+                    a_out[i, 2] += az
+                a_out[i, zi] -= g
 
 
 @njit(cache=True, parallel=True)
-def density_summation(x, nbr, nnbr, dim, kernel, kc, prm, planes, tabs, rho_out):
+def density_summation(x, nbr, nnbr, slab, dim, kernel, kc, prm, planes, tabs, rho_out):
     """rho_i = sum_j m_j W_ij + rho0 sum_planes Gam(s) (the paper's eq. 5 with the wall's
     missing kernel volume filled in)."""
     n = x.shape[0]
@@ -233,25 +265,33 @@ def density_summation(x, nbr, nnbr, dim, kernel, kc, prm, planes, tabs, rho_out)
     m = prm[P_MASS]
     rho0 = prm[P_RHO0]
     for i in prange(n):
-        acc = m * kernel_w(kernel, 0.0, H, kc)
-        for jj in range(nnbr[i]):
-            j = nbr[i, jj]
-            rr = 0.0
-            for d in range(dim):
-                t = x[i, d] - x[j, d]
-                rr += t * t
-            if rr < H2:
-                acc += m * kernel_w(kernel, math.sqrt(rr), H, kc)
-        n_near = 0
-        for k in range(planes.shape[0]):
-            s = signed_distance(planes, k, x[i], dim)
-            if s < H:
-                acc += rho0 * table_lookup(tabs, GAM, s, H)
-                n_near += 1
-        if n_near >= 2:
-            corr = np.zeros(5)
-            near = _near_planes(planes, x[i], dim, H)
-            corner_terms(planes, near, near.shape[0], x[i], dim, H,
-                         prm[P_DX], kernel, kc, 0.0, 0.0, 0.0, 0.0, rho0, 0.0, corr)
-            acc += rho0 * corr[4]
-        rho_out[i] = acc
+        rho_out[i] = 0.0
+    nsl = slab.shape[0] - 1
+    for color in range(2):
+        for k in prange((nsl - color + 1) // 2):
+            sl = color + 2 * k
+            for i in range(slab[sl], slab[sl + 1]):
+                acc = m * kernel_w(kernel, 0.0, H, kc)
+                for jj in range(nnbr[i]):
+                    j = nbr[i, jj]
+                    rr = 0.0
+                    for d in range(dim):
+                        t = x[i, d] - x[j, d]
+                        rr += t * t
+                    if rr < H2:
+                        w = m * kernel_w(kernel, math.sqrt(rr), H, kc)
+                        acc += w
+                        rho_out[j] += w
+                n_near = 0
+                for kp in range(planes.shape[0]):
+                    s = signed_distance(planes, kp, x[i], dim)
+                    if s < H:
+                        acc += rho0 * table_lookup(tabs, GAM, s, H)
+                        n_near += 1
+                if n_near >= 2:
+                    corr = np.zeros(5)
+                    near = _near_planes(planes, x[i], dim, H)
+                    corner_terms(planes, near, near.shape[0], x[i], dim, H,
+                                 prm[P_DX], kernel, kc, 0.0, 0.0, 0.0, 0.0, rho0, 0.0, corr)
+                    acc += rho0 * corr[4]
+                rho_out[i] += acc

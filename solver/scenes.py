@@ -108,15 +108,19 @@ def standing_wave(dim=2, dx=None, depth=0.5, length=1.0, amplitude=0.02, mode=1,
 
 
 def dam_break(dim=2, dx=None, column_width=None, column_height=None, tank_length=None,
-              tank_height=None, width=None, physics=None):
+              tank_height=None, width=None, column_depth=None, physics=None):
     """A column of water released at t = 0 against the back wall (the paper's first scene).
 
     2-D default: Martin & Moyce's (1952) n^2 = 2 column, a = 0.05715 m, 2a high, tank 16 a long
     (dx = a/20). 3-D default: the paper's square container, 0.6 x 0.6 m, with a
-    0.25 x 0.25 x 0.5 m column (31 litres) in the corner, 10,000 particles."""
+    0.25 x 0.25 x 0.5 m column (31 litres) in the corner, 10,000 particles. ``column_depth``
+    (3-D, m): the column's extent across the tank (default min(column_width, width), a square
+    column in the corner; ``width`` makes a full-width column, Martin & Moyce's channel)."""
     _dim(dim)
     if dim == 2 and width is not None:
         raise ValueError("width applies to dim=3 only (a 2-D tank has unit span)")
+    if dim == 2 and column_depth is not None:
+        raise ValueError("column_depth applies to dim=3 only (a 2-D column spans the unit span)")
     if dim == 2:
         a = MARTIN_MOYCE_A if column_width is None else column_width
         b = 2 * a if column_height is None else column_height
@@ -141,7 +145,8 @@ def dam_break(dim=2, dx=None, column_width=None, column_height=None, tank_length
         fluid = (FluidBlock((0.0, 0.0), (a, b)),)
         hi = (L, Ht)
     else:
-        aw = min(a, W)
+        aw = min(a, W) if column_depth is None else column_depth
+        _check_range("column_depth", aw, 0, W, lo_open=True)
         dx = _dx_default(dx, (a * aw * b / 10000.0) ** (1 / 3), 1)
         fluid = (FluidBlock((0.0, 0.0, 0.0), (a, aw, b)),)
         hi = (L, W, Ht)

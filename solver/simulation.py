@@ -14,19 +14,20 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import diagnostics
-from .eos import EOS, density_from_pressure
+from .eos import EOS, density_from_pressure, tension_floor
 from .integrator import (N_STATS, S_ABSORBED, S_AMAX, S_BAD, S_IMPULSE_WORK, S_NHIT, S_VMAX,
                          S_WALL_POWER, density_force_kick, evaluate, kick_drift, sort_state,
                          time_step)
 from .kernels import KERNELS, kernel_constants
 from .motion import ROTATE, Commanded
-from .neighbors import build_verlet, grid_shape
+from .neighbors import build_verlet, grid_shape, n_slabs
 from .physics import density_summation
 from .physics import (N_PRM, P_ALPHA, P_C0, P_DELTA, P_G, P_GAMMA, P_H, P_HSMOOTH, P_MASS,
                       P_NU, P_RHO0, P_WALL_ALPHA, P_DX)
 from .walls import A0, ALPHA, H0, N0, NCOL, OMEGA, P0, V0, wall_tables
 
 
+SPRAY_DEFICIT = 0.05   # density deficit (fraction of rho0) that marks a particle as spray
 SKIN = 0.15   # Verlet-list skin over H: lists are rebuilt when a particle moved skin/2
 
 
@@ -126,13 +127,15 @@ class Simulation:
         prm[P_DX] = scene.dx
         self._prm = prm
         self._summation = ph.density == "summation"
-        self._clamp = self._summation        # summation underestimates density at the surface
+        # tension cut-off (eos.tension_floor); none at all with summation, which
+        # underestimates the density at the surface
+        self._p_min = 0.0 if self._summation else tension_floor(scene.physics.rho0, self.c0)
         # grid over the tank, one support radius of margin, room above for splashes
         lo = np.array(scene.tank_lo, float) - self.H
         hi = np.array(scene.tank_hi, float) + self.H
         hi[-1] += 0.5 * (scene.tank_hi[-1] - scene.tank_lo[-1])
         self._lo = lo
-        self._ncell, self._inv_cell = grid_shape(lo, hi, self.H, dim)
+        self._ncell, self._inv_cell = grid_shape(lo, hi, self.H * (1.0 + SKIN), dim)
         ncells = int(np.prod(self._ncell))
         # state (struct of arrays)
         self._x = np.ascontiguousarray(x, dtype=np.float64)
@@ -146,6 +149,7 @@ class Simulation:
         # work buffers
         self._cell_of = np.zeros(n, dtype=np.int64)
         self._cell_start = np.zeros(ncells + 1, dtype=np.int64)
+        self._slab = np.zeros(n_slabs(self._ncell) + 1, dtype=np.int64)
         self._order = np.zeros(n, dtype=np.int64)
         self._buf2 = np.zeros((n, dim))
         self._buf1 = np.zeros(n)
@@ -154,7 +158,7 @@ class Simulation:
         # Verlet lists of radius H + skin
         self._skin = SKIN * self.H
         self._x_ref = np.zeros((n, dim))
-        cap = 48 if dim == 2 else 160
+        cap = 24 if dim == 2 else 80          # half lists: j > i only
         self._nbr = np.zeros((n, cap), dtype=np.int32)
         self._nnbr = np.zeros(n, dtype=np.int32)
         self.list_builds = 0
@@ -212,7 +216,7 @@ class Simulation:
         """Reorder by cell and rebuild the Verlet lists (enlarging them if they overflow)."""
         sort_state(self._x, self._v, self._rho, self._drho, self._a, self._pid, self._lo,
                    self._inv_cell, self._ncell, self.dim, self._cell_of, self._cell_start,
-                   self._order, self._buf2, self._buf1, self._ibuf)
+                   self._order, self._buf2, self._buf1, self._ibuf, self._slab)
         while True:
             need = build_verlet(self._x, self._cell_start, self._lo, self._inv_cell,
                                 self._ncell, self.dim, self.H + self._skin, self._nbr, self._nnbr)
@@ -225,11 +229,11 @@ class Simulation:
     def _evaluate(self):
         self._rebuild()
         if self._summation:
-            density_summation(self._x, self._nbr, self._nnbr, self.dim, self._kernel, self._kc,
+            density_summation(self._x, self._nbr, self._nnbr, self._slab, self.dim, self._kernel, self._kc,
                               self._prm, self._planes, self._tabs, self._rho)
-        evaluate(self._x, self._v, self._rho, self._p, self._nbr, self._nnbr, self.dim,
+        evaluate(self._x, self._v, self._rho, self._p, self._nbr, self._nnbr, self._slab, self.dim,
                  self._kernel, self._kc, self._prm, self._planes, self._tabs, self._eos,
-                 self._clamp, self._a, self._wall_power)
+                 self._p_min, self._a, self._wall_power)
         sp = np.sqrt((self._v ** 2).sum(axis=1))
         ac = np.sqrt((self._a ** 2).sum(axis=1))
         self._stats[S_VMAX] = sp.max()
@@ -252,8 +256,8 @@ class Simulation:
         if 2.0 * disp > self._skin:
             self._rebuild()
         density_force_kick(self._x, self._v, self._rho, self._drho, self._a, self._p,
-                           self._wall_power, self._nbr, self._nnbr, dt, self.dim, self._kernel,
-                           self._kc, self._prm, self._planes, self._tabs, self._eos, self._clamp,
+                           self._wall_power, self._nbr, self._nnbr, self._slab, dt, self.dim, self._kernel,
+                           self._kc, self._prm, self._planes, self._tabs, self._eos, self._p_min,
                            self._summation, self._absorber, self._tank_lo, self._tank_hi,
                            self._s_min + 1e-9, self._stats)
         self.n_steps += 1
@@ -354,8 +358,13 @@ class Simulation:
         return diagnostics.energy(self)
 
     def density_error(self):
-        """max |rho/rho0 - 1| over the particles."""
+        """max |rho/rho0 - 1| over the particles (spray included; see ``spray_fraction``)."""
         return float(np.max(np.abs(self._rho / self.scene.physics.rho0 - 1.0)))
+
+    def spray_fraction(self):
+        """Fraction of particles more than ``SPRAY_DEFICIT`` (5 %) below rho0: detached spray
+        (the bulk of a weakly compressible fluid stays within ~1 %)."""
+        return float(np.count_nonzero(self._rho < (1.0 - SPRAY_DEFICIT) * self.scene.physics.rho0)) / self.n
 
     # ---------------------------------------------------------------- snapshots and I/O
     def snapshot(self):
@@ -377,7 +386,7 @@ class Simulation:
             pl.motion.__dict__.update(d)
 
     _ARRAYS = ("_x", "_v", "_rho", "_drho", "_a", "_p", "_pid", "_stats", "_planes", "_x_ref")
-    _LISTS = ("_nbr", "_nnbr", "_cell_start")
+    _LISTS = ("_nbr", "_nnbr", "_cell_start", "_slab")
     _SCALARS = ("time", "n_steps", "dt", "wall_work", "absorbed", "collisions")
 
     def save(self, path):

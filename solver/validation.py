@@ -12,7 +12,7 @@ import numpy as np
 
 from . import scenes, theory
 from .diagnostics import dominant_period, front_position, martin_moyce, wave_height
-from .simulation import Simulation
+from .simulation import SPRAY_DEFICIT, Simulation
 
 
 def _cost(sim, t0, n0):
@@ -29,14 +29,24 @@ def _start(scene):
 
 
 def biesel(paddle="piston", period=1.0, depth=0.3, dx=None, dim=2, physics=None,
-           height_over_depth=0.08, probe_depths=3.0, n_periods=7):
-    """Wave height at a probe ``probe_depths`` depths from the paddle against Biesel."""
+           height_over_depth=0.08, probe_depths=3.0, n_periods=7, absorber=True, long_tank=False):
+    """Wave height at a probe ``probe_depths`` depths from the paddle against Biesel.
+
+    The flume is ``probe + 1.5 wavelengths`` long with an absorbing zone over the last one;
+    ``absorber=False`` drops the zone (the far wall then reflects), and ``long_tank=True``
+    makes the tank long enough that the reflection reaches the probe only after the run,
+    the alternative an absorbing zone saves."""
     dx = depth / 20 if dx is None else dx
     S = theory.stroke_for_height(paddle, height_over_depth * depth, period, depth)
     lam = theory.wavelength(period, depth)
     xp = probe_depths * depth
-    sc = scenes.wave_machine(dim=dim, dx=dx, depth=depth, length=xp + 1.5 * lam, paddle=paddle,
-                             period=period, stroke=S, absorber_length=lam, probes=(xp,),
+    length = xp + 1.5 * lam
+    if long_tank:     # front to the far wall and back to the probe after n_periods periods
+        length = max(length, 0.5 * (theory.group_velocity(period, depth) * n_periods * period + xp)
+                     + 0.5 * lam)
+    sc = scenes.wave_machine(dim=dim, dx=dx, depth=depth, length=length, paddle=paddle,
+                             period=period, stroke=S, absorber=absorber,
+                             absorber_length=lam if absorber else None, probes=(xp,),
                              physics=physics, width=max(6 * dx, 0.05) if dim == 3 else None)
     sim, t0, n0 = _start(sc)
     t, eta = [], []
@@ -70,8 +80,10 @@ def dam_break(dx=None, dim=2, physics=None, shift=0.175):
     table, simulated T shifted by ``shift`` (the gate opening time). Also returns the front
     series ``T`` (t sqrt(2g/a)) and ``Z`` (x/a), and the column's ``a`` and ``b`` (m)."""
     a = scenes.MARTIN_MOYCE_A
-    kw = {} if dim == 2 else {"column_width": a, "column_height": 2 * a,
-                              "tank_length": 16 * a, "tank_height": 4 * a, "width": 4 * a}
+    # 3-D: a full-width column in a channel 2a wide (frictionless side walls: the flow stays
+    # 2-D, which tests the side walls and the floor-wall edges)
+    kw = {} if dim == 2 else {"column_width": a, "column_height": 2 * a, "tank_length": 16 * a,
+                              "tank_height": 4 * a, "width": 2 * a, "column_depth": 2 * a}
     sc = scenes.dam_break(dim=dim, dx=dx if dx is not None else a / 20, physics=physics, **kw)
     Tr, Zr = martin_moyce()
     ts = math.sqrt(2 * 9.81 / a)
@@ -108,3 +120,130 @@ def hydrostatic(depth=0.3, length=0.6, dx=None, dim=2, physics=None, settle=2.0,
 
 CASES = {"piston": lambda **k: biesel("piston", **k), "flap": lambda **k: biesel("flap", **k),
          "standing_wave": standing_wave, "dam_break": dam_break, "hydrostatic": hydrostatic}
+
+
+def stability(sim, duration, chunks=20, command=None):
+    """Run ``sim`` for ``duration`` s in ``chunks`` and watch the hard-case invariants after
+    each: finite state, every particle inside the tank, the density error, and mechanical
+    energy gained beyond the walls' work (energy may only leave: viscosity, absorber, impacts).
+    ``command(sim, k)`` may set a commanded wall before chunk k. A divergence raises
+    ``SimulationError`` (with time, step and particle) as usual.
+
+    Returns a dict: ``max_density_error`` (max |rho/rho0 - 1| over the chunks),
+    ``bulk_density_error`` (the same without spray: the compressibility error),
+    ``energy_gain`` (largest E(t) - E(0) - W_walls(t), over the energy scale
+    ``m N g H_tank``), ``spray_fraction`` (most particles at once more than 5 % below rho0:
+    detached spray, ``Simulation.spray_fraction``), ``outside`` (most particles found outside the tank at once),
+    ``finite`` (bool), ``max_speed`` (m/s), ``sim_s``, ``wall_s``, ``steps``, ``n``."""
+    t0 = time.perf_counter()
+    n0 = sim.n_steps
+    e0 = sim.energy()["total"]
+    lo = np.array(sim.scene.tank_lo)
+    hi = np.array(sim.scene.tank_hi)
+    scale = sim.mass * sim.n * 9.81 * (hi[-1] - lo[-1])
+    worst_rho = worst_bulk = worst_gain = vmax = spray = 0.0
+    outside = 0
+    finite = True
+    for k in range(chunks):
+        if command is not None:
+            command(sim, k)
+        sim.advance(duration / chunks)
+        st = sim.state
+        finite = finite and bool(np.isfinite(st.x).all() and np.isfinite(st.v).all())
+        inside = ((st.x[:, :-1] >= lo[:-1] - 1e-9) & (st.x[:, :-1] <= hi[:-1] + 1e-9)).all(axis=1)
+        inside &= st.x[:, -1] >= lo[-1] - 1e-9
+        outside = max(outside, int(np.count_nonzero(~inside)))
+        worst_rho = max(worst_rho, sim.density_error())
+        dev = st.rho / sim.scene.physics.rho0 - 1.0
+        bulk = dev >= -SPRAY_DEFICIT
+        if bulk.any():
+            worst_bulk = max(worst_bulk, float(np.max(np.abs(dev[bulk]))))
+        spray = max(spray, sim.spray_fraction())
+        gain = (sim.energy()["total"] - e0 - sim.wall_work) / scale
+        worst_gain = max(worst_gain, gain)
+        vmax = max(vmax, float(np.max(np.linalg.norm(st.v, axis=1))))
+    return {"max_density_error": worst_rho, "bulk_density_error": worst_bulk,
+            "spray_fraction": spray, "energy_gain": worst_gain,
+            "outside": outside,
+            "finite": finite, "max_speed": vmax, "sim_s": duration, "steps": sim.n_steps - n0,
+            "wall_s": time.perf_counter() - t0, "n": sim.n}
+
+
+# ---------------------------------------------------------------- hard cases (stability)
+def _bang_bang():
+    sc = scenes.wave_machine(dim=2, dx=0.3 / 10, length=2.0, motion="commanded",
+                             stroke=0.1, max_speed=0.3, max_accel=3.0)
+    rng = np.random.default_rng(0)
+    return Simulation(sc), lambda s, k: s.command_wall(float(rng.choice([-1, 1])) * 0.3, 0.05)
+
+
+def _instant_start():
+    """A velocity step: the piston jumps from rest to 0.3 m/s."""
+    from dataclasses import replace
+
+    from .motion import Prescribed
+    sc = scenes.wave_machine(dim=2, dx=0.3 / 10, length=2.0)
+    mot = Prescribed(lambda t: 0.3 * max(t, 0.0), velocity=lambda t: 0.3 if t > 0 else 0.0,
+                     speed_bound=0.3, offset_bound=0.3)
+    planes = tuple(replace(p, motion=mot) if p.name == "paddle" else p for p in sc.planes)
+    return Simulation(replace(sc, planes=planes, tank_lo=(-0.05, 0.0))), None
+
+
+def _flap_large_angle():
+    sc = scenes.wave_machine(dim=2, dx=0.3 / 10, length=2.0, paddle="flap", stroke=0.3,
+                             period=1.5)            # +-26.6 degrees at the still-water level
+    return Simulation(sc), None
+
+
+def _steep_waves():
+    T, d = 1.0, 0.3
+    S = theory.stroke_for_height("piston", 0.8 * theory.breaking_height(T, d), T, d)
+    return Simulation(scenes.wave_machine(dim=2, dx=d / 12, length=3.0, period=T, stroke=S)), None
+
+
+def _still_tank():
+    sim = Simulation(scenes.hydrostatic_tank(dim=2, depth=0.3, length=0.6))   # dx = d/30
+    sim.advance(2.0)          # settle the start lattice; the run then measures drift
+    return sim, None
+
+
+def _dam_break_3d_corner():
+    a = scenes.MARTIN_MOYCE_A
+    sc = scenes.dam_break(dim=3, dx=a / 6, column_width=a, column_height=2 * a,
+                          tank_length=8 * a, tank_height=4 * a, width=4 * a)
+    return Simulation(sc), None
+
+
+HARD_CASES = {
+    # name: (build() -> (sim, command or None), short s (tests), long s (benchmarks),
+    #        control/chunk interval s, density-error bound, speed bound (m/s) or None)
+    "bang_bang_wall": (_bang_bang, 3.0, 60.0, 0.05, 0.05, None),
+    "wall_starts_instantly": (_instant_start, 0.8, 1.0, 0.05, 0.05, None),
+    "flap_large_angle": (_flap_large_angle, 3.0, 30.0, 0.15, 0.05, None),
+    "steep_waves": (_steep_waves, 4.0, 30.0, 0.2, 0.05, None),
+    "dam_break_far_wall": (lambda: (Simulation(scenes.dam_break(dim=2, dx=0.05715 / 12)), None),
+                           1.0, 5.0, 0.05, 0.10, None),
+    "double_dam_break": (lambda: (Simulation(scenes.double_dam_break(dim=2, dx=0.2 / 10)), None),
+                         1.0, 5.0, 0.05, 0.10, None),
+    "very_coarse_flume": (lambda: (Simulation(scenes.wave_machine(dim=2, dx=0.3 / 8, length=2.0)),
+                                   None), 3.0, 60.0, 0.15, 0.05, None),
+    "dam_break_3d": (lambda: (Simulation(scenes.dam_break(
+        dim=3, dx=0.04, column_width=0.2, column_height=0.4, tank_length=0.6, tank_height=0.5,
+        width=0.3)), None), 0.4, 3.0, 0.05, 0.10, None),
+    # diverged at t = 0.32 s at a/dx = 10 before wall tension was bounded (physics.forces)
+    "dam_break_3d_corner_impact": (_dam_break_3d_corner, 0.5, 3.0, 0.05, 0.10, None),
+    # 1 % of sqrt(g d): the hydrostatic acceptance bound, held for a minute
+    "still_tank": (_still_tank, 1.0, 60.0, 1.0, 0.01, 0.01 * math.sqrt(9.81 * 0.3)),
+}
+
+
+def hard_case(name, long=False):
+    """Run one of ``HARD_CASES`` (short or long) through ``stability``; adds ``bounds``."""
+    if name not in HARD_CASES:
+        raise ValueError(f"hard case must be one of {sorted(HARD_CASES)}, got {name!r}")
+    build, short_s, long_s, chunk_s, rho_bound, speed_bound = HARD_CASES[name]
+    duration = long_s if long else short_s
+    sim, command = build()
+    r = stability(sim, duration, chunks=max(1, int(round(duration / chunk_s))), command=command)
+    r["rho_bound"], r["speed_bound"] = rho_bound, speed_bound
+    return r

@@ -30,6 +30,9 @@ and the wall terms added to particle i are
 
 * continuity:  ``drho_i += -rho_i Lam(s) (v_i - v_w).n``
 * pressure:    ``a_i += (2 p_i / rho_i Lam(s) + G.n Psi(s)) n + Psit(s) (G - (G.n) n)``,
+  where p_i carries at most the tension of a 2 % density deficit (``eos.tension_floor``:
+  unbounded tension glued a 3-D dam-break splash to a side wall, where its density fell to
+  0.1 rho0 and it blew up),
   with ``G = (a_w.n) n - g``: the mirror region's pressure continues hydrostatically,
   ``p_w(x') = p_i + rho_i G.(x_i - x')`` (Adami et al. 2012, eq. 27), so a particle beside a
   vertical wall still feels the full vertical pressure gradient
@@ -162,32 +165,32 @@ def signed_distance(planes, k, x, dim):
     return s
 
 
-@njit(cache=True)
-def collide(x, v, planes, dim, s_min, c_r, mass, dt, impulse_work):
-    """Safety net: push particles closer than ``s_min`` to a plane back to ``s_min`` and reflect
-    the normal velocity *relative to the wall* with restitution ``c_r`` (the paper's section 5.3,
-    made momentum-transferring). Returns the number of collisions; the work the walls did through
-    these impulses is added to ``impulse_work[0]``."""
+@njit(cache=True, inline="always")
+def collide_one(x, v, i, planes, dim, s_min, c_r, mass):
+    """Safety net for particle i: push it back to ``s_min`` from any plane it came closer to
+    and reflect its normal velocity *relative to the wall* with restitution ``c_r`` (the
+    paper's section 5.3, made momentum-transferring). Returns (collisions, work the walls did
+    through the impulses, J)."""
     n_hit = 0
-    for i in range(x.shape[0]):
-        for k in range(planes.shape[0]):
-            s = signed_distance(planes, k, x[i], dim)
-            if s < s_min:
+    work = 0.0
+    for k in range(planes.shape[0]):
+        s = signed_distance(planes, k, x[i], dim)
+        if s < s_min:
+            n_hit += 1
+            for d in range(dim):
+                x[i, d] += (s_min - s) * planes[k, N0 + d]
+            vw = wall_velocity(planes, k, x[i], dim)
+            vn = 0.0
+            for d in range(dim):
+                vn += (v[i, d] - vw[d]) * planes[k, N0 + d]
+            if vn < 0.0:
+                dvn = -(1.0 + c_r) * vn
+                w = 0.0
                 for d in range(dim):
-                    x[i, d] += (s_min - s) * planes[k, N0 + d]
-                vw = wall_velocity(planes, k, x[i], dim)
-                vn = 0.0
-                for d in range(dim):
-                    vn += (v[i, d] - vw[d]) * planes[k, N0 + d]
-                if vn < 0.0:
-                    dvn = -(1.0 + c_r) * vn
-                    w = 0.0
-                    for d in range(dim):
-                        v[i, d] += dvn * planes[k, N0 + d]
-                        w += dvn * planes[k, N0 + d] * vw[d]
-                    impulse_work[0] += mass * w
-                n_hit += 1
-    return n_hit
+                    v[i, d] += dvn * planes[k, N0 + d]
+                    w += dvn * planes[k, N0 + d] * vw[d]
+                work += mass * w
+    return n_hit, work
 
 
 @njit(cache=True, inline="always")

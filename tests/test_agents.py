@@ -38,6 +38,7 @@ def test_train_smoke_save_load_evaluate(algo, tmp_path):
     assert any((out / "checkpoints").iterdir())            # CheckpointCallback ran
     if algo == "ppo":                                      # VecNormalize saved beside the model
         assert (out / "vecnormalize.pkl").exists()
+        assert (out / "best_vecnormalize.pkl").exists()     # the stats best_model.zip used
         # resume from a checkpoint
         ck = sorted(p for p in (out / "checkpoints").iterdir() if p.suffix == ".zip")[0]
         run(["agents.train", "--algo", algo, "--env", "sph_gym/WaveMachine-v0", "--timesteps",
@@ -63,3 +64,24 @@ def test_sine_script_bad_args():
     r = subprocess.run([sys.executable, "-m", "agents.sine", "--period", "1.0"],
                        capture_output=True, text=True, timeout=120)
     assert r.returncode != 0 and "--stroke" in r.stderr
+
+
+def test_lin_schedule_and_bad_schedule():
+    from agents.train import schedule
+    lr = schedule("learning_rate", "lin_3e-4")
+    assert lr(1.0) == pytest.approx(3e-4) and lr(0.5) == pytest.approx(1.5e-4) and lr(0.0) == 0.0
+    assert schedule("learning_rate", 1e-3) == 1e-3
+    with pytest.raises(SystemExit, match="learning_rate"):
+        schedule("learning_rate", "cosine_3e-4")
+
+
+def test_train_stops_at_max_minutes(tmp_path):
+    """--max-minutes ends learn() early (here after the first rollout) and still saves."""
+    out = tmp_path / "limited"
+    stdout = run(["agents.train", "--algo", "ppo", "--env", "sph_gym/WaveMachine-v0",
+                  "--timesteps", "100000", "--n-envs", "1", "--out", str(out),
+                  "--max-minutes", "0.001", "--env-kwargs", ENV_KW, "--no-progress"]
+                 + SMALL["ppo"])
+    assert "--max-minutes reached" in stdout
+    cfg = json.loads((out / "config.json").read_text())
+    assert cfg["timesteps"] < 1000 and (out / "model.zip").exists()

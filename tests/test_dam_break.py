@@ -3,7 +3,7 @@ import math
 
 import numpy as np
 
-from solver import validation
+from solver import scenes, validation
 from solver.diagnostics import martin_moyce
 
 SHIFT = 0.175   # gate-opening time shift of simulated T (stated in the reference CSV)
@@ -21,3 +21,11 @@ def test_dam_break_front_martin_moyce():
     tscale = math.sqrt(2 * 9.81 / a)
     speed = np.gradient(Z * a, T / tscale)
     assert np.max(speed[5:]) < 2 * math.sqrt(9.81 * b)
+
+
+def test_dam_break_front_3d_channel():
+    """3-D: a full-width column in a channel 2a wide, a/dx = 10 (4,000 particles). The flow is
+    2-D across the frictionless side walls, so the front must match the same data: this checks
+    the side walls and the floor-wall edge terms under a surge."""
+    r = validation.dam_break(dim=3, dx=scenes.MARTIN_MOYCE_A / 10, shift=SHIFT)
+    assert r["error"] <= 0.10, r["error"]
