@@ -60,9 +60,12 @@ def main(argv=None):
     import sph_gym  # noqa: F401
     from agents.baselines import BieselSine, LinearAbsorber, Zero, rollout
     folder = os.path.dirname(os.path.abspath(args.model))
-    cfg_path = os.path.join(folder, "config.json")
-    if not os.path.exists(cfg_path):
-        raise SystemExit(f"no config.json beside {args.model}: it records the algorithm and env")
+    # beside the model, or one up for a checkpoint in <run>/checkpoints/
+    cands = [os.path.join(folder, "config.json"), os.path.join(os.path.dirname(folder), "config.json")]
+    cfg_path = next((c for c in cands if os.path.exists(c)), None)
+    if cfg_path is None:
+        raise SystemExit(f"no config.json beside {args.model} or in its run folder: it records "
+                         f"the algorithm and env")
     with open(cfg_path) as f:
         cfg = json.load(f)
     Algo = {"ppo": PPO, "sac": SAC, "td3": TD3}[cfg["algo"]]

@@ -1,7 +1,7 @@
 """Speed against error for the validation cases, sweeping one setting at a time around a
 base configuration: resolution (3 levels of dx), sound speed (c0 / v_ref = 5, 10, 20), kernel
 (Wendland vs the paper's Mueller set), equation of state (Tait vs the paper's linear form),
-density diffusion (delta-SPH on/off), the absorbing zone (on; off; off with a tank long
+density diffusion (delta-SPH on/off), laminar viscosity (off; water's 1e-6 m^2/s), the absorbing zone (on; off; off with a tank long
 enough that the reflection misses the measurement), and 2-D vs 3-D where it applies.
 
     python benchmarks/speed_vs_error.py [--quick] [--out benchmarks/results]
@@ -40,6 +40,8 @@ def configs(quick):
         out.append((case, "eos=linear", {"dx": b, "physics": {"eos": "linear"}}))
         if not quick:
             out.append((case, "delta=0", {"dx": b, "physics": {"delta": 0.0}}))
+            # water's laminar viscosity on top of the artificial one: what the term costs
+            out.append((case, "laminar nu=1e-6", {"dx": b, "physics": {"nu": 1.0e-6}}))
             out.append((case, "fast preset", {"dx": dx_levels[case][0],
                                               "physics": {"c0_factor": 5.0, "alpha": 0.05}}))
             if case in ("piston", "flap"):     # an absorbing zone instead of a long tank

@@ -10,16 +10,6 @@ import math
 
 import numpy as np
 
-from .eos import TAIT
-
-
-def pressure_of(eos, rho, rho0, c0, gamma):
-    """EOS (numpy) for reporting."""
-    if eos == TAIT:
-        B = rho0 * c0 * c0 / gamma
-        return B * ((rho / rho0) ** gamma - 1.0)
-    return c0 * c0 * (rho - rho0)
-
 
 def _volumes(sim):
     return sim.mass / sim._rho

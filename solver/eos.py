@@ -16,6 +16,7 @@ LINEAR = 0
 TAIT = 1
 EOS = {"linear": LINEAR, "tait": TAIT}
 TENSION_DEFICIT = 0.02   # density deficit (fraction of rho0) whose tension is the most allowed
+SPRAY_DEFICIT = 0.05     # beyond this deficit a particle has detached (spray): no tension
 
 
 @njit(cache=True, inline="always")
@@ -30,13 +31,26 @@ def pressure(eos, rho, rho0, c0, gamma):
     return c0 * c0 * (rho - rho0)
 
 
+@njit(cache=True, inline="always")
+def floored_pressure(eos, rho, rho0, c0, gamma, p_min):
+    """pressure(rho) with the tension floor ``p_min`` (``tension_floor``); with p_min < 0 a
+    particle more than ``SPRAY_DEFICIT`` below rho0 has detached and carries no tension at
+    all (tension between spray particles only clumps them: a 2-D double dam break at dx = 2
+    cm formed a 4-particle cluster spinning at > c0). p_min = 0 clamps all tension."""
+    pi = pressure(eos, rho, rho0, c0, gamma)
+    if pi >= 0.0:
+        return pi
+    if p_min < 0.0 and rho < (1.0 - SPRAY_DEFICIT) * rho0:
+        return 0.0
+    return max(pi, p_min)
+
+
 @njit(cache=True, parallel=True)
 def pressure_all(eos, rho, rho0, c0, gamma, p_min, p):
-    """p[i] = max(pressure(rho[i]), p_min): the tension cut-off (``Simulation`` sets
-    p_min = ``tension_floor``; 0 with density summation)."""
+    """p[i] = floored_pressure(rho[i]) (``Simulation`` sets p_min = ``tension_floor``; 0 with
+    density summation)."""
     for i in prange(rho.shape[0]):
-        pi = pressure(eos, rho[i], rho0, c0, gamma)
-        p[i] = max(pi, p_min)
+        p[i] = floored_pressure(eos, rho[i], rho0, c0, gamma, p_min)
 
 
 def tension_floor(rho0, c0, deficit=TENSION_DEFICIT):

@@ -19,7 +19,7 @@ import math
 import numpy as np
 from numba import njit, prange
 
-from .eos import pressure, pressure_all
+from .eos import floored_pressure, pressure_all
 from .neighbors import permute, permute_rows, slab_starts, sort_by_cell
 from .physics import P_C0, P_GAMMA, P_MASS, P_RHO0, density_rate, density_summation, forces
 from .walls import collide_one
@@ -93,11 +93,11 @@ def kick_drift(x, v, a, x_ref, dt, dim, planes, s_min, c_r, mass, stats):
 
 @njit(cache=True, parallel=True)
 def update_density_pressure(rho, drho, dt, eos, rho0, c0, gamma, p_min, p):
-    """rho += dt drho and p = max(EOS(rho), p_min), in one parallel pass."""
+    """rho += dt drho and p = floored_pressure(rho), in one parallel pass."""
     for i in prange(rho.shape[0]):
         r = rho[i] + dt * drho[i]
         rho[i] = r
-        p[i] = max(pressure(eos, r, rho0, c0, gamma), p_min)
+        p[i] = floored_pressure(eos, r, rho0, c0, gamma, p_min)
 
 
 @njit(cache=True, parallel=True)

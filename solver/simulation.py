@@ -14,7 +14,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import diagnostics
-from .eos import EOS, density_from_pressure, tension_floor
+from .eos import EOS, SPRAY_DEFICIT, density_from_pressure, tension_floor
 from .integrator import (N_STATS, S_ABSORBED, S_AMAX, S_BAD, S_IMPULSE_WORK, S_NHIT, S_VMAX,
                          S_WALL_POWER, density_force_kick, evaluate, kick_drift, sort_state,
                          time_step)
@@ -27,7 +27,6 @@ from .physics import (N_PRM, P_ALPHA, P_C0, P_DELTA, P_G, P_GAMMA, P_H, P_HSMOOT
 from .walls import A0, ALPHA, H0, N0, NCOL, OMEGA, P0, V0, wall_tables
 
 
-SPRAY_DEFICIT = 0.05   # density deficit (fraction of rho0) that marks a particle as spray
 SKIN = 0.15   # Verlet-list skin over H: lists are rebuilt when a particle moved skin/2
 
 
@@ -339,10 +338,8 @@ class Simulation:
         """A copy of the state in particle-id order (``State``)."""
         inv = np.empty(self.n, dtype=np.int64)
         inv[self._pid] = np.arange(self.n)
-        ph = self.scene.physics
         x, v, rho = self._x[inv].copy(), self._v[inv].copy(), self._rho[inv].copy()
-        p = diagnostics.pressure_of(self._eos, rho, ph.rho0, self.c0, ph.gamma)
-        return State(x=x, v=v, rho=rho, p=p)
+        return State(x=x, v=v, rho=rho, p=self._p[inv].copy())   # as the forces saw it
 
     def surface_heights(self, x_edges):
         """Free-surface height above the floor (m) in each x bin (width-averaged in 3-D)."""

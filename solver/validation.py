@@ -12,7 +12,8 @@ import numpy as np
 
 from . import scenes, theory
 from .diagnostics import dominant_period, front_position, martin_moyce, wave_height
-from .simulation import SPRAY_DEFICIT, Simulation
+from .eos import SPRAY_DEFICIT
+from .simulation import Simulation
 
 
 def _cost(sim, t0, n0):

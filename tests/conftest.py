@@ -3,8 +3,8 @@ import os
 import numba
 import pytest
 
-# One Numba thread per test process: the suite runs on shared 2-core machines, where spin-
-# waiting threads of two processes slow each other down (see solver/__init__.py).
+# Numba threads per test process (SPH_TEST_THREADS, default 2: the CI machine's cores; use 1
+# when another process shares them, see solver/__init__.py).
 numba.set_num_threads(int(os.environ.get("SPH_TEST_THREADS", "2")))
 
 
