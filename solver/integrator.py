@@ -16,7 +16,6 @@ named limits of physics.md section 7 (``time_step``).
 """
 import math
 
-import numpy as np
 from numba import njit, prange
 
 from .eos import floored_pressure, pressure_all
