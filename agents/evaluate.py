@@ -2,7 +2,8 @@
 
     python -m agents.evaluate --model PATH [--episodes N] [--seed S] [--out DIR] [--no-video]
 
-Reads config.json (and vecnormalize.pkl, if any) beside the model, runs N episodes of the
+Reads config.json (and vecnormalize.pkl, if any) beside the model (and wraps the model's env
+as training did, e.g. a residual on the linear absorber), runs N episodes of the
 model and of the baselines (WaveMachine: Biesel sine and zero action; WaveAbsorb: linear
 absorber and zero action) on seeds S..S+N-1, prints mean +- std returns, and writes a
 comparison plot (PNG), the returns (CSV), the training curve (PNG, from EvalCallback's
@@ -86,6 +87,12 @@ def main(argv=None):
     env_id = cfg["env"]
     kw = cfg.get("env_kwargs", {})
     env = gym.make(env_id, **kw)
+    from agents.wrappers import apply
+    spec = cfg.get("env_wrapper")
+    try:
+        model_env = apply(gym.make(env_id, **kw), spec) if spec is not None else env
+    except ValueError as e:
+        raise SystemExit(f"{cfg_path}: {e}")
     if "WaveMachine" in env_id:
         baselines = {"biesel_sine": BieselSine(env), "zero": Zero()}
     else:
@@ -94,7 +101,7 @@ def main(argv=None):
     returns = {name: [] for name in policies}
     for name, pol in policies.items():
         for ep in range(args.episodes):
-            R, n, _ = rollout(env, pol, seed=args.seed + ep)
+            R, n, _ = rollout(model_env if name == cfg["algo"] else env, pol, seed=args.seed + ep)
             returns[name].append(R)
     with open(os.path.join(out, "evaluation.csv"), "w", newline="") as f:
         w = csv.writer(f)
@@ -110,7 +117,7 @@ def main(argv=None):
         _plot_curve(os.path.join(out, "training_curve.png"), curve, returns, env_id)
     if not args.no_video:
         from solver.io import write_video
-        venv = gym.make(env_id, render_mode="rgb_array", **kw)
+        venv = apply(gym.make(env_id, render_mode="rgb_array", **kw), spec)
         frames = []
         rollout(venv, policies[cfg["algo"]], seed=args.seed,
                 record=lambda e, o, i: frames.append(e.render()))

@@ -4,7 +4,8 @@
                            [--seed S] [--out DIR] [--resume MODEL.zip] [--set KEY=VALUE ...]
 
 Hyperparameters come from ``agents/hyperparams/<algo>.yml`` keyed by env id (rl-zoo3's layout);
-``--set`` overrides one (YAML value syntax). Environments run in ``SubprocVecEnv`` workers
+``--set`` overrides one (YAML value syntax). An ``env_wrapper`` entry (``module.Class`` or
+``{module.Class: {kwargs}}``, e.g. ``agents.wrappers.ResidualAction``) wraps every env. Environments run in ``SubprocVecEnv`` workers
 (one Numba thread each) when K > 1, with ``VecNormalize`` where the file says so (saved beside
 the model as vecnormalize.pkl), an ``EvalCallback`` (its frequency divided by K so it counts
 total steps) keeping the best model, a ``CheckpointCallback``, TensorBoard logs under
@@ -129,6 +130,15 @@ def main(argv=None):
     for key in ("learning_rate", "clip_range"):
         if key in hp:
             hp[key] = schedule(key, hp[key])
+    wrapper = hp.pop("env_wrapper", None)
+    if wrapper is not None:
+        from agents.wrappers import Wrap
+        try:
+            wrapper_class = Wrap(wrapper)
+        except ValueError as e:
+            raise SystemExit(str(e))
+    else:
+        wrapper_class = None
     noise_type = hp.pop("noise_type", None)
     noise_std = float(hp.pop("noise_std", 0.1))
     try:
@@ -141,8 +151,9 @@ def main(argv=None):
     vec_cls = SubprocVecEnv if n_envs > 1 else DummyVecEnv
     vec_kw = {"start_method": "forkserver"} if n_envs > 1 else None
     env = make_vec_env(env_id, n_envs=n_envs, seed=args.seed, vec_env_cls=vec_cls,
-                       vec_env_kwargs=vec_kw, env_kwargs=env_kwargs)
-    eval_env = make_vec_env(env_id, n_envs=1, seed=args.seed + 10_000, env_kwargs=env_kwargs)
+                       vec_env_kwargs=vec_kw, env_kwargs=env_kwargs, wrapper_class=wrapper_class)
+    eval_env = make_vec_env(env_id, n_envs=1, seed=args.seed + 10_000, env_kwargs=env_kwargs,
+                            wrapper_class=wrapper_class)
     if normalize:
         env = VecNormalize(env, gamma=hp.get("gamma", 0.99))
         eval_env = VecNormalize(eval_env, training=False, norm_reward=False)
@@ -189,7 +200,7 @@ def main(argv=None):
             import tqdm  # noqa: F401
         except ImportError:
             progress = False
-    write_config(out, args, env_kwargs, model, n_envs, normalize, hp, None)   # evaluable mid-run
+    write_config(out, args, env_kwargs, model, n_envs, normalize, hp, None, wrapper)  # evaluable mid-run
     t0 = time.perf_counter()
     model.learn(total_timesteps=args.timesteps, callback=callbacks, progress_bar=progress,
                 reset_num_timesteps=reset, tb_log_name=args.algo)
@@ -197,7 +208,7 @@ def main(argv=None):
     model.save(os.path.join(out, "model.zip"))
     if normalize:
         env.save(os.path.join(out, "vecnormalize.pkl"))
-    write_config(out, args, env_kwargs, model, n_envs, normalize, hp, wall)
+    write_config(out, args, env_kwargs, model, n_envs, normalize, hp, wall, wrapper)
     print(f"trained {args.algo} on {args.env}: {model.num_timesteps} steps in {wall:.0f} s "
           f"({model.num_timesteps / max(wall, 1e-9):.0f} steps/s); wrote {out}/model.zip")
     env.close()
@@ -205,10 +216,11 @@ def main(argv=None):
     return 0
 
 
-def write_config(out, args, env_kwargs, model, n_envs, normalize, hp, wall_s):
+def write_config(out, args, env_kwargs, model, n_envs, normalize, hp, wall_s, wrapper=None):
     """config.json beside the models: what agents.evaluate needs to rebuild the env.
     Written before training (wall_s null) and again after it."""
-    cfg = {"algo": args.algo, "env": args.env, "env_kwargs": env_kwargs, "seed": args.seed,
+    cfg = {"algo": args.algo, "env": args.env, "env_kwargs": env_kwargs, "env_wrapper": wrapper,
+           "seed": args.seed,
            "timesteps": int(model.num_timesteps), "n_envs": n_envs, "normalize": normalize,
            "hyperparams": {k: repr(v) for k, v in hp.items()}, "wall_s": wall_s,
            "max_minutes": args.max_minutes, "torch_threads": args.torch_threads}

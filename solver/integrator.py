@@ -20,7 +20,8 @@ from numba import njit, prange
 
 from .eos import floored_pressure, pressure_all
 from .neighbors import permute, permute_rows, slab_starts, sort_by_cell
-from .physics import P_C0, P_GAMMA, P_MASS, P_RHO0, density_rate, density_summation, forces
+from .physics import (P_C0, P_GAMMA, P_MASS, P_RHO0, density_rate_pairs, density_summation, forces,
+                      forces_pairs, prepare_forces_one)
 from .walls import collide_one
 
 # the stats vector the step kernels fill
@@ -43,10 +44,10 @@ def time_step(h, c0, v_max, a_max, nu, cfl=CFL):
 
 
 @njit(cache=True)
-def sort_state(x, v, rho, drho, a, pid, lo, inv_cell, ncell, dim, cell_of, cell_start, order,
-               buf2, buf1, ibuf, slab):
-    """Counting-sort the particles by cell, reorder the state arrays to match, and find the
-    slabs' index ranges."""
+def sort_state(x, v, rho, drho, inv_rho, a, pid, lo, inv_cell, ncell, dim, cell_of, cell_start,
+               order, buf2, buf1, ibuf, slab):
+    """Counting-sort the particles by cell, reorder the state arrays (and the kick-drift's
+    inv_rho) to match, and find the slabs' index ranges."""
     sort_by_cell(x, lo, inv_cell, ncell, dim, cell_of, cell_start, order)
     slab_starts(cell_start, ncell, slab)
     permute_rows(x, order, buf2)
@@ -54,6 +55,7 @@ def sort_state(x, v, rho, drho, a, pid, lo, inv_cell, ncell, dim, cell_of, cell_
     permute_rows(a, order, buf2)
     permute(rho, order, buf1)
     permute(drho, order, buf1)
+    permute(inv_rho, order, buf1)
     permute(pid, order, ibuf)
 
 
@@ -66,9 +68,10 @@ def evaluate(x, v, rho, p, nbr, nnbr, slab, dim, kernel, kc, prm, planes, tabs, 
 
 
 @njit(cache=True, parallel=True)
-def kick_drift(x, v, a, x_ref, dt, dim, planes, s_min, c_r, mass, stats):
-    """Half kick, drift, collisions with the planes (already at t + dt), in one parallel
-    pass. Returns the largest displacement since the last neighbour-list build."""
+def kick_drift(x, v, a, x_ref, dt, dim, planes, s_min, c_r, mass, stats, rho, inv_rho, drho):
+    """Half kick, drift, collisions with the planes (already at t + dt), and the inputs of
+    the density pass (inv_rho = 1/rho, drho = 0), in one parallel pass. Returns the largest
+    displacement since the last neighbour-list build."""
     half = 0.5 * dt
     d2max = 0.0
     n_hit = 0
@@ -78,6 +81,8 @@ def kick_drift(x, v, a, x_ref, dt, dim, planes, s_min, c_r, mass, stats):
             v[i, d] += half * a[i, d]
             x[i, d] += dt * v[i, d]
         h, w = collide_one(x, v, i, planes, dim, s_min, c_r, mass)
+        inv_rho[i] = 1.0 / rho[i]
+        drho[i] = 0.0
         n_hit += h
         work += w
         d2 = 0.0
@@ -91,12 +96,14 @@ def kick_drift(x, v, a, x_ref, dt, dim, planes, s_min, c_r, mass, stats):
 
 
 @njit(cache=True, parallel=True)
-def update_density_pressure(rho, drho, dt, eos, rho0, c0, gamma, p_min, p):
-    """rho += dt drho and p = floored_pressure(rho), in one parallel pass."""
+def update_density_pressure(rho, drho, dt, eos, rho0, c0, gamma, p_min, p, dim, inv_rho, pr2, a):
+    """rho += dt drho, p = floored_pressure(rho), and the inputs of the force pass (inv_rho,
+    p/rho^2, a = 0), in one parallel pass."""
     for i in prange(rho.shape[0]):
         r = rho[i] + dt * drho[i]
         rho[i] = r
         p[i] = floored_pressure(eos, r, rho0, c0, gamma, p_min)
+        prepare_forces_one(rho, p, dim, inv_rho, pr2, a, i)
 
 
 @njit(cache=True, parallel=True)
@@ -152,14 +159,21 @@ def kick_absorb_check(x, v, a, rho, wall_power, absorber, dt, dim, mass, tank_lo
 @njit(cache=True)
 def density_force_kick(x, v, rho, drho, a, p, wall_power, nbr, nnbr, slab, dt, dim, kernel, kc, prm,
                        planes, tabs, eos, p_min, summation, absorber, tank_lo, tank_hi, margin,
-                       stats):
-    """Density at the new positions, pressure, forces, half kick, absorber, divergence checks."""
+                       stats, inv_rho, pr2):
+    """Density at the new positions, pressure, forces, half kick, absorber, divergence checks.
+    With the continuity density, kick_drift has filled inv_rho and zeroed drho: a step is
+    then 7 parallel regions (kick-drift, 2 density colours, density update, 2 force colours,
+    closing kick), each a fork-join that costs ~1 % of a step at 5,000 particles."""
     if summation:
         density_summation(x, nbr, nnbr, slab, dim, kernel, kc, prm, planes, tabs, rho)
         pressure_all(eos, rho, prm[P_RHO0], prm[P_C0], prm[P_GAMMA], p_min, p)
+        forces(x, v, rho, p, nbr, nnbr, slab, dim, kernel, kc, prm, planes, tabs, a, wall_power)
     else:
-        density_rate(x, v, rho, nbr, nnbr, slab, dim, kernel, kc, prm, planes, tabs, drho)
-        update_density_pressure(rho, drho, dt, eos, prm[P_RHO0], prm[P_C0], prm[P_GAMMA], p_min, p)
-    forces(x, v, rho, p, nbr, nnbr, slab, dim, kernel, kc, prm, planes, tabs, a, wall_power)
+        density_rate_pairs(x, v, rho, inv_rho, nbr, nnbr, slab, dim, kernel, kc, prm, planes, tabs,
+                           drho)
+        update_density_pressure(rho, drho, dt, eos, prm[P_RHO0], prm[P_C0], prm[P_GAMMA], p_min, p,
+                                dim, inv_rho, pr2, a)
+        forces_pairs(x, v, rho, p, inv_rho, pr2, nbr, nnbr, slab, dim, kernel, kc, prm, planes,
+                     tabs, a, wall_power)
     kick_absorb_check(x, v, a, rho, wall_power, absorber, dt, dim, prm[P_MASS], tank_lo, tank_hi,
                       margin, stats)

@@ -57,9 +57,29 @@ def _near_planes(planes, x, dim, H):
     return near
 
 
-@njit(cache=True, parallel=True, fastmath=FASTMATH)
+@njit(cache=True)
 def density_rate(x, v, rho, nbr, nnbr, slab, dim, kernel, kc, prm, planes, tabs, drho_out):
     """drho/dt: continuity with density diffusion, plus the walls' continuity terms."""
+    inv_rho = np.empty(x.shape[0])
+    prepare_density(rho, inv_rho, drho_out)
+    density_rate_pairs(x, v, rho, inv_rho, nbr, nnbr, slab, dim, kernel, kc, prm, planes, tabs,
+                       drho_out)
+
+
+@njit(cache=True, parallel=True)
+def prepare_density(rho, inv_rho, drho_out):
+    """density_rate_pairs' inputs: inv_rho = 1/rho and drho_out = 0 (the step fuses this into
+    its kick-drift pass: each parallel region costs a fork-join)."""
+    for i in prange(rho.shape[0]):
+        inv_rho[i] = 1.0 / rho[i]
+        drho_out[i] = 0.0
+
+
+@njit(cache=True, parallel=True, fastmath=FASTMATH)
+def density_rate_pairs(x, v, rho, inv_rho, nbr, nnbr, slab, dim, kernel, kc, prm, planes, tabs,
+                       drho_out):
+    """density_rate's pair and wall terms, added to drho_out (zeroed by the caller), with
+    inv_rho = 1/rho given."""
     n = x.shape[0]
     H = prm[P_H]
     H2 = H * H
@@ -72,10 +92,6 @@ def density_rate(x, v, rho, nbr, nnbr, slab, dim, kernel, kc, prm, planes, tabs,
     dcoef = delta * hs * c0 * 2.0 * m
     hyd = rho0 * g / (c0 * c0)      # hydrostatic density gradient (kg/m^4)
     nplanes = planes.shape[0]
-    inv_rho = np.empty(n)
-    for i in prange(n):
-        inv_rho[i] = 1.0 / rho[i]
-        drho_out[i] = 0.0
     nsl = slab.shape[0] - 1
     for color in range(2):
         for k in prange((nsl - color + 1) // 2):
@@ -130,10 +146,40 @@ def density_rate(x, v, rho, nbr, nnbr, slab, dim, kernel, kc, prm, planes, tabs,
                 drho_out[i] += dr
 
 
-@njit(cache=True, parallel=True, fastmath=FASTMATH)
+@njit(cache=True)
 def forces(x, v, rho, p, nbr, nnbr, slab, dim, kernel, kc, prm, planes, tabs, a_out, wall_power):
     """Accelerations: pressure, artificial and laminar viscosity, gravity, walls.
     ``wall_power[i]`` receives the power the walls' pressure terms put into particle i (W)."""
+    n = x.shape[0]
+    inv_rho = np.empty(n)
+    pr2 = np.empty(n)
+    prepare_forces(rho, p, dim, inv_rho, pr2, a_out)
+    forces_pairs(x, v, rho, p, inv_rho, pr2, nbr, nnbr, slab, dim, kernel, kc, prm, planes, tabs,
+                 a_out, wall_power)
+
+
+@njit(cache=True, inline="always")
+def prepare_forces_one(rho, p, dim, inv_rho, pr2, a_out, i):
+    r = 1.0 / rho[i]
+    inv_rho[i] = r
+    pr2[i] = p[i] * r * r
+    for d in range(dim):
+        a_out[i, d] = 0.0
+
+
+@njit(cache=True, parallel=True)
+def prepare_forces(rho, p, dim, inv_rho, pr2, a_out):
+    """forces_pairs' inputs: inv_rho = 1/rho, pr2 = p/rho^2, a_out = 0 (the step fuses this
+    into its density update)."""
+    for i in prange(rho.shape[0]):
+        prepare_forces_one(rho, p, dim, inv_rho, pr2, a_out, i)
+
+
+@njit(cache=True, parallel=True, fastmath=FASTMATH)
+def forces_pairs(x, v, rho, p, inv_rho, pr2, nbr, nnbr, slab, dim, kernel, kc, prm, planes, tabs,
+                 a_out, wall_power):
+    """forces' pair, wall and gravity terms, added to a_out (zeroed by the caller), with
+    inv_rho = 1/rho and pr2 = p/rho^2 given."""
     n = x.shape[0]
     H = prm[P_H]
     H2 = H * H
@@ -147,13 +193,6 @@ def forces(x, v, rho, p, nbr, nnbr, slab, dim, kernel, kc, prm, planes, tabs, a_
     alpha_w = prm[P_WALL_ALPHA]
     zi = dim - 1
     nplanes = planes.shape[0]
-    pr2 = np.empty(n)
-    inv_rho = np.empty(n)
-    for i in prange(n):
-        inv_rho[i] = 1.0 / rho[i]
-        pr2[i] = p[i] * inv_rho[i] * inv_rho[i]
-        for d in range(dim):
-            a_out[i, d] = 0.0
     nsl = slab.shape[0] - 1
     for color in range(2):
         for k in prange((nsl - color + 1) // 2):

@@ -141,6 +141,8 @@ class Simulation:
         self._v = np.ascontiguousarray(v, dtype=np.float64)
         self._rho = density_from_pressure(self._eos, p_hyd, ph.rho0, self.c0, ph.gamma)
         self._drho = np.zeros(n)
+        self._inv_rho = np.zeros(n)      # scratch the fused passes fill (1/rho, p/rho^2)
+        self._pr2 = np.zeros(n)
         self._a = np.zeros((n, dim))
         self._p = np.zeros(n)
         self._pid = np.arange(n, dtype=np.int64)
@@ -213,7 +215,7 @@ class Simulation:
 
     def _rebuild(self):
         """Reorder by cell and rebuild the Verlet lists (enlarging them if they overflow)."""
-        sort_state(self._x, self._v, self._rho, self._drho, self._a, self._pid, self._lo,
+        sort_state(self._x, self._v, self._rho, self._drho, self._inv_rho, self._a, self._pid, self._lo,
                    self._inv_cell, self._ncell, self.dim, self._cell_of, self._cell_start,
                    self._order, self._buf2, self._buf1, self._ibuf, self._slab)
         while True:
@@ -251,14 +253,15 @@ class Simulation:
         t_new = self.time + dt
         self._update_planes(t_new)
         disp = kick_drift(self._x, self._v, self._a, self._x_ref, dt, self.dim, self._planes,
-                          self._s_min, self.scene.physics.c_R, self.mass, self._stats)
+                          self._s_min, self.scene.physics.c_R, self.mass, self._stats, self._rho,
+                          self._inv_rho, self._drho)
         if 2.0 * disp > self._skin:
             self._rebuild()
         density_force_kick(self._x, self._v, self._rho, self._drho, self._a, self._p,
                            self._wall_power, self._nbr, self._nnbr, self._slab, dt, self.dim, self._kernel,
                            self._kc, self._prm, self._planes, self._tabs, self._eos, self._p_min,
                            self._summation, self._absorber, self._tank_lo, self._tank_hi,
-                           self._s_min + 1e-9, self._stats)
+                           self._s_min + 1e-9, self._stats, self._inv_rho, self._pr2)
         self.n_steps += 1
         st = self._stats
         bad = int(st[S_BAD])

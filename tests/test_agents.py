@@ -85,3 +85,55 @@ def test_train_stops_at_max_minutes(tmp_path):
     assert "--max-minutes reached" in stdout
     cfg = json.loads((out / "config.json").read_text())
     assert cfg["timesteps"] < 1000 and (out / "model.zip").exists()
+
+
+def test_residual_wrapper_zero_correction_is_the_base():
+    """ResidualAction with a zero correction replays the linear absorber exactly (same seed,
+    same return to round-off), a full correction moves the wall differently, the base's command
+    is appended to the observation, and a bad scale or base is rejected by name."""
+    import gymnasium as gym
+    import numpy as np
+
+    import sph_gym  # noqa: F401
+    from agents.baselines import LinearAbsorber, Zero, rollout
+    from agents.wrappers import ResidualAction, resolve
+    kw = {"episode_seconds": 1.5}
+    env = gym.make("sph_gym/WaveAbsorb-v0", **kw)
+    R_base, *_ = rollout(env, LinearAbsorber(env), seed=3)
+    wrapped = ResidualAction(gym.make("sph_gym/WaveAbsorb-v0", **kw), base="linear_absorber",
+                             scale=0.3)
+    assert wrapped.observation_space.shape[0] == env.observation_space.shape[0] + 1
+    obs, info = wrapped.reset(seed=3)
+    assert obs.shape == wrapped.observation_space.shape
+    R_zero, n, info = rollout(wrapped, Zero(), seed=3)
+    assert R_zero == pytest.approx(R_base, rel=1e-9, abs=1e-9)
+    assert info["action"] == pytest.approx(info["base_action"])
+    class FullCorrection(Zero):
+        def __call__(self, obs, info):
+            return np.ones(1, dtype=np.float32)
+
+    R_push, *_ = rollout(wrapped, FullCorrection(), seed=3)
+    assert abs(R_push - R_base) > 0.05 * abs(R_base)
+    with pytest.raises(ValueError, match="scale"):
+        ResidualAction(env, scale=0.0)
+    with pytest.raises(ValueError, match="base"):
+        ResidualAction(env, base="pid")
+    with pytest.raises(ValueError, match="env_wrapper"):
+        resolve({"agents.wrappers.Nope": {}})
+
+
+def test_train_and_evaluate_with_env_wrapper(tmp_path):
+    """An env_wrapper hyperparameter wraps the training envs, is recorded in config.json, and
+    evaluate wraps the model's env the same way (the absorber baseline runs unwrapped)."""
+    out = tmp_path / "residual"
+    spec = 'env_wrapper={"agents.wrappers.ResidualAction": {"base": "linear_absorber", "scale": 0.2}}'
+    kw = json.dumps({"episode_seconds": 1.0})
+    run(["agents.train", "--algo", "td3", "--env", "sph_gym/WaveAbsorb-v0", "--timesteps", "48",
+         "--n-envs", "1", "--out", str(out), "--eval-freq", "40", "--eval-episodes", "1",
+         "--env-kwargs", kw, "--no-progress", "--set", spec] + SMALL["td3"])
+    cfg = json.loads((out / "config.json").read_text())
+    assert cfg["env_wrapper"] == {"agents.wrappers.ResidualAction":
+                                  {"base": "linear_absorber", "scale": 0.2}}
+    ev = run(["agents.evaluate", "--model", str(out / "model.zip"), "--episodes", "1",
+              "--no-video"])
+    assert "td3" in ev and "linear_absorber" in ev

@@ -41,10 +41,13 @@ def test_biesel_coarse(paddle, period):
 @pytest.mark.slow
 @pytest.mark.parametrize("paddle,period", CASES)
 def test_biesel_fine(paddle, period):
-    """The acceptance resolution: H/dx >= 5 (d/dx = 60), within 10 % of Biesel."""
+    """The acceptance resolution: a target wave of H/dx >= 5 (H = 0.0875 d = 5.25 dx at
+    d/dx = 60), measured within 10 % of Biesel. 15-30 min each on one thread."""
     d = 0.3
     dx = d / 60
-    assert 0.08 * d / dx >= 4.8
-    H, Hb = flume_height(paddle, period, d, dx)
-    assert H / dx >= 4.5
+    ratio = 0.0875
+    assert ratio * d / dx >= 5.0
+    H, Hb = flume_height(paddle, period, d, dx, stroke_height_ratio=ratio)
+    print(f"{paddle} T={period}: H = {H / dx:.2f} dx, Biesel {Hb / dx:.2f} dx, "
+          f"error {H / Hb - 1:+.1%}")
     assert H == pytest.approx(Hb, rel=0.10)

@@ -1,0 +1,112 @@
+"""Environment wrappers for training: residual control on top of a scripted baseline.
+
+Residual reinforcement learning (Johannink et al. 2019, "Residual Reinforcement Learning for
+Robot Control", ICRA; Silver et al. 2018, "Residual Policy Learning"): the agent's action is a
+correction added to a hand-designed controller, so training starts from the controller's
+score instead of from a random wall that pumps the tank. ``agents.train`` applies the wrapper
+named by a hyperparameter file's ``env_wrapper`` entry and records it in config.json, and
+``agents.evaluate`` wraps the model's env the same way (the baselines run unwrapped).
+"""
+import importlib
+
+import gymnasium as gym
+import numpy as np
+
+BASES = ("linear_absorber", "biesel_sine", "zero")
+
+
+def make_base(name, env):
+    """The scripted policy ``name`` (one of BASES) for ``env``."""
+    from agents.baselines import BieselSine, LinearAbsorber, Zero
+    if name == "linear_absorber":
+        return LinearAbsorber(env)
+    if name == "biesel_sine":
+        return BieselSine(env)
+    if name == "zero":
+        return Zero()
+    raise ValueError(f"base must be one of {BASES}, got {name!r}")
+
+
+class ResidualAction(gym.Wrapper):
+    """The wall command is ``clip(base(obs, info) + scale * a, -1, 1)``.
+
+    Args:
+        env: a sph_gym flume environment.
+        base: the scripted controller the agent corrects (``"linear_absorber"`` for
+            WaveAbsorb-v0, ``"biesel_sine"`` for WaveMachine-v0, or ``"zero"``).
+        scale: the largest correction, as a fraction of ``max_speed`` (in (0, 2]). Small
+            values keep exploration from disturbing the tank; the agent cannot move further
+            than ``scale`` from the base.
+
+    Action space: ``Box(-1, 1, (1,))``, the correction over ``scale``. Observation space: the
+    env's observation with the base's command (in [-1, 1]) appended, so the agent sees what
+    it is correcting. ``info["base_action"]`` and ``info["action"]`` give both commands.
+    """
+
+    def __init__(self, env, base="linear_absorber", scale=0.3):
+        super().__init__(env)
+        if not (isinstance(scale, (int, float)) and 0 < scale <= 2):
+            raise ValueError(f"scale must be a number in (0, 2], got {scale!r}")
+        self.base_name, self.scale = base, float(scale)
+        self.base = make_base(base, env)
+        lo, hi = env.observation_space.low, env.observation_space.high
+        self.observation_space = gym.spaces.Box(np.append(lo, -1.0).astype(np.float32),
+                                                np.append(hi, 1.0).astype(np.float32),
+                                                dtype=np.float32)
+        self.action_space = gym.spaces.Box(-1.0, 1.0, shape=(1,), dtype=np.float32)
+        self._base_action = np.zeros(1, dtype=np.float32)
+
+    def _observe(self, obs, info):
+        self._base_action = np.asarray(self.base(obs, info), dtype=np.float32).reshape(1)
+        return np.append(obs, self._base_action).astype(np.float32)
+
+    def reset(self, *, seed=None, options=None):
+        obs, info = self.env.reset(seed=seed, options=options)
+        self.base.reset(obs, info)
+        return self._observe(obs, info), info
+
+    def step(self, action):
+        a = np.asarray(action, dtype=np.float64).reshape(-1)
+        if a.size != 1 or not np.isfinite(a[0]):
+            raise ValueError(f"action must be one finite number, got {action!r}")
+        total = np.clip(self._base_action + self.scale * np.clip(a, -1.0, 1.0), -1.0, 1.0)
+        obs, r, term, trunc, info = self.env.step(total.astype(np.float32))
+        info = dict(info, base_action=float(self._base_action[0]), action=float(total[0]))
+        return self._observe(obs, info), r, term, trunc, info
+
+
+def resolve(spec):
+    """A wrapper spec as hyperparameter files write it -- ``"module.Class"`` or
+    ``{"module.Class": {kwargs}}`` -- as (class, kwargs)."""
+    if isinstance(spec, str):
+        path, kwargs = spec, {}
+    elif isinstance(spec, dict) and len(spec) == 1:
+        (path, kwargs), = spec.items()
+        kwargs = dict(kwargs or {})
+    else:
+        raise ValueError(f"env_wrapper must be 'module.Class' or {{'module.Class': {{...}}}}, got {spec!r}")
+    mod, _, name = path.rpartition(".")
+    try:
+        cls = getattr(importlib.import_module(mod), name)
+    except (ImportError, AttributeError, ValueError) as e:
+        raise ValueError(f"env_wrapper {path!r} cannot be imported: {e}") from None
+    return cls, kwargs
+
+
+def apply(env, spec):
+    """``env`` wrapped as ``spec`` says (None: unchanged)."""
+    if spec is None:
+        return env
+    cls, kwargs = resolve(spec)
+    return cls(env, **kwargs)
+
+
+class Wrap:
+    """Picklable ``wrapper_class`` for make_vec_env (SubprocVecEnv pickles it)."""
+
+    def __init__(self, spec):
+        self.spec = spec
+        resolve(spec)              # fail here, not in a worker
+
+    def __call__(self, env):
+        return apply(env, self.spec)
