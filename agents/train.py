@@ -8,7 +8,7 @@ Hyperparameters come from ``agents/hyperparams/<algo>.yml`` keyed by env id (rl-
 ``{module.Class: {kwargs}}``, e.g. ``agents.wrappers.ResidualAction``) wraps every env. Environments run in ``SubprocVecEnv`` workers
 (one Numba thread each) when K > 1, with ``VecNormalize`` where the file says so (saved beside
 the model as vecnormalize.pkl), an ``EvalCallback`` (its frequency divided by K so it counts
-total steps) keeping the best model, a ``CheckpointCallback``, TensorBoard logs under
+total steps; the same episodes, seeds S + 10000..., at every evaluation) keeping the best model, a ``CheckpointCallback``, TensorBoard logs under
 DIR/tb and a progress bar. ``--resume`` continues from a checkpoint or model.
 Needs the ``train`` extra: pip install -e ".[train]".
 """
@@ -109,7 +109,7 @@ def main(argv=None):
     import torch
     import yaml
     from stable_baselines3 import PPO, SAC, TD3
-    from stable_baselines3.common.callbacks import CallbackList, CheckpointCallback, EvalCallback
+    from stable_baselines3.common.callbacks import CallbackList, CheckpointCallback
     from stable_baselines3.common.env_util import make_vec_env
     from stable_baselines3.common.noise import NormalActionNoise
     from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv, VecNormalize
@@ -184,7 +184,7 @@ def main(argv=None):
     if args.max_minutes is not None:
         cbs.append(_WallClockLimit(args.max_minutes * 60.0))
     callbacks = CallbackList(cbs + [
-        EvalCallback(eval_env, n_eval_episodes=args.eval_episodes,
+        _FixedSeedEval(args.seed + 10_000, eval_env, n_eval_episodes=args.eval_episodes,
                      eval_freq=max(args.eval_freq // n_envs, 1), best_model_save_path=out,
                      log_path=out, deterministic=True, verbose=0,
                      callback_on_new_best=_SaveVecNormalize(os.path.join(out, BEST_VECNORMALIZE))
@@ -244,6 +244,22 @@ def _WallClockLimit(seconds):
             return True
 
     return WallClockLimit()
+
+
+def _FixedSeedEval(seed, *args, **kwargs):
+    from stable_baselines3.common.callbacks import EvalCallback
+
+    class FixedSeedEval(EvalCallback):
+        """EvalCallback on the same episodes every time: the eval env is reseeded before each
+        evaluation (a vector env seeds only its first reset, so each evaluation would
+        otherwise draw new disturbances and the best model be picked by luck)."""
+
+        def _on_step(self):
+            if self.eval_freq > 0 and self.n_calls % self.eval_freq == 0:
+                self.eval_env.seed(seed)
+            return super()._on_step()
+
+    return FixedSeedEval(*args, **kwargs)
 
 
 def _SaveVecNormalize(path):

@@ -137,3 +137,17 @@ def test_train_and_evaluate_with_env_wrapper(tmp_path):
     ev = run(["agents.evaluate", "--model", str(out / "model.zip"), "--episodes", "1",
               "--no-video"])
     assert "td3" in ev and "linear_absorber" in ev
+
+
+def test_evaluations_use_the_same_episodes(tmp_path):
+    """Before learning starts the actor does not change, so two evaluations on the same
+    (reseeded) episodes give the same return; unseeded they would draw new disturbances."""
+    import numpy as np
+    out = tmp_path / "fixed"
+    run(["agents.train", "--algo", "td3", "--env", "sph_gym/WaveAbsorb-v0", "--timesteps", "80",
+         "--n-envs", "1", "--out", str(out), "--eval-freq", "40", "--eval-episodes", "1",
+         "--env-kwargs", ENV_KW, "--no-progress", "--set", "learning_starts=1000",
+         "--set", "buffer_size=1000"])
+    with np.load(out / "evaluations.npz") as f:
+        res = f["results"]
+    assert res.shape[0] == 2 and res[0, 0] == pytest.approx(res[1, 0], rel=1e-12)
