@@ -139,6 +139,7 @@ def main(argv=None):
             raise SystemExit(str(e))
     else:
         wrapper_class = None
+    zero_init = bool(hp.pop("zero_init_action", False))
     noise_type = hp.pop("noise_type", None)
     noise_std = float(hp.pop("noise_std", 0.1))
     try:
@@ -169,6 +170,8 @@ def main(argv=None):
         warnings.warn("tensorboard is not installed: no TensorBoard logs (pip install tensorboard)")
         tb = None
     if args.resume:
+        if zero_init:
+            warnings.warn("zero_init_action applies to a new model only: ignored with --resume")
         model = Algo.load(args.resume, env=env, tensorboard_log=tb)
         if normalize:
             found = [p for p in vecnormalize_candidates(args.resume) if os.path.exists(p)]
@@ -179,6 +182,8 @@ def main(argv=None):
         reset = False
     else:
         model = Algo(policy, env, seed=args.seed, verbose=0, tensorboard_log=tb, **hp)
+        if zero_init:
+            zero_action_layer(model)
         reset = True
     cbs = []
     if args.max_minutes is not None:
@@ -214,6 +219,24 @@ def main(argv=None):
     env.close()
     eval_env.close()
     return 0
+
+
+def zero_action_layer(model):
+    """Zero the policy's last layer, so that the untrained deterministic action is 0: with a
+    residual wrapper, training starts exactly at the base controller (the ``zero_init_action``
+    hyperparameter)."""
+    import torch
+    if hasattr(model.policy, "action_net"):                  # PPO: the Gaussian's mean
+        layers = [model.policy.action_net]
+    else:                                                    # TD3 / SAC actors (and targets)
+        pol = model.policy
+        actors = [pol.actor] + ([pol.actor_target] if hasattr(pol, "actor_target") else [])
+        layers = [a.mu if isinstance(a.mu, torch.nn.Linear)
+                  else [m for m in a.mu if isinstance(m, torch.nn.Linear)][-1] for a in actors]
+    with torch.no_grad():
+        for layer in layers:
+            layer.weight.zero_()
+            layer.bias.zero_()
 
 
 def write_config(out, args, env_kwargs, model, n_envs, normalize, hp, wall_s, wrapper=None):

@@ -151,3 +151,24 @@ def test_evaluations_use_the_same_episodes(tmp_path):
     with np.load(out / "evaluations.npz") as f:
         res = f["results"]
     assert res.shape[0] == 2 and res[0, 0] == pytest.approx(res[1, 0], rel=1e-12)
+
+
+@pytest.mark.parametrize("algo", ["ppo", "sac", "td3"])
+def test_zero_init_action_starts_at_the_base(algo):
+    """zero_init_action: the untrained deterministic policy outputs 0 (no correction), where
+    default initialisation gives a small random action."""
+    import gymnasium as gym
+    import numpy as np
+    from stable_baselines3 import PPO, SAC, TD3
+
+    import sph_gym  # noqa: F401
+    from agents.train import zero_action_layer
+    from agents.wrappers import ResidualAction
+    env = ResidualAction(gym.make("sph_gym/WaveAbsorb-v0", episode_seconds=0.5))
+    obs, _ = env.reset(seed=1)
+    kw = {} if algo == "ppo" else {"buffer_size": 100}
+    model = {"ppo": PPO, "sac": SAC, "td3": TD3}[algo]("MlpPolicy", env, seed=1, **kw)
+    zero_action_layer(model)
+    rng = np.random.default_rng(0)
+    for o in [obs] + [rng.uniform(-1, 1, obs.shape).astype(np.float32) for _ in range(3)]:
+        assert model.predict(o, deterministic=True)[0][0] == 0.0
