@@ -19,7 +19,7 @@ from .integrator import (N_STATS, S_ABSORBED, S_AMAX, S_BAD, S_IMPULSE_WORK, S_N
                          S_WALL_POWER, density_force_kick, evaluate, kick_drift, sort_state,
                          time_step)
 from .kernels import KERNELS, kernel_constants
-from .motion import ROTATE, Commanded
+from .motion import ROTATE, Commanded, Motion, Static
 from .neighbors import build_verlet, grid_shape, n_slabs
 from .physics import density_summation
 from .physics import (N_PRM, P_ALPHA, P_C0, P_DELTA, P_G, P_GAMMA, P_H, P_HSMOOTH, P_MASS,
@@ -164,6 +164,7 @@ class Simulation:
         self._nnbr = np.zeros(n, dtype=np.int32)
         self.list_builds = 0
         self._planes = np.zeros((len(scene.planes), NCOL))
+        self._moving = None       # (row, motion, ...) of the walls that move; set on first use
         self._plane0 = [(np.array(pl.point, float), np.array(pl.normal, float)) for pl in scene.planes]
         self._s_min = 0.25 * scene.dx
         if scene.absorber is not None:
@@ -191,27 +192,37 @@ class Simulation:
 
     # ---------------------------------------------------------------- internals
     def _update_planes(self, t):
+        """Fill the plane table at time t: static walls once, moving ones every step (with
+        scalar math: this runs once per step, where numpy's per-call overhead would be a few
+        per cent of a 5,000-particle step)."""
         dim = self.dim
         P = self._planes
-        P[:] = 0.0
-        for k, pl in enumerate(self.scene.planes):
-            p0, n0 = self._plane0[k]
-            off, vel, acc = pl.motion.at(t)
-            if pl.motion.kind == ROTATE:
-                c, s = math.cos(off), math.sin(off)
-                n = n0.copy()
-                n[0] = n0[0] * c + n0[dim - 1] * s
-                n[dim - 1] = -n0[0] * s + n0[dim - 1] * c
+        if self._moving is None:
+            P[:] = 0.0
+            self._moving = []
+            for k, pl in enumerate(self.scene.planes):
+                p0, n0 = self._plane0[k]
                 P[k, P0:P0 + dim] = p0
-                P[k, N0:N0 + dim] = n
-                P[k, H0:H0 + dim] = p0
-                P[k, OMEGA] = vel
-                P[k, ALPHA] = acc
-            else:
-                P[k, P0:P0 + dim] = p0 + off * n0
                 P[k, N0:N0 + dim] = n0
-                P[k, V0:V0 + dim] = vel * n0
-                P[k, A0:A0 + dim] = acc * n0
+                if pl.motion.kind == ROTATE:
+                    P[k, H0:H0 + dim] = p0
+                if type(pl.motion) not in (Motion, Static):
+                    self._moving.append((k, pl.motion, pl.motion.kind == ROTATE,
+                                         [float(c) for c in p0], [float(c) for c in n0]))
+        for k, motion, rotate, p0, n0 in self._moving:
+            off, vel, acc = motion.at(t)
+            row = P[k]
+            if rotate:
+                c, s = math.cos(off), math.sin(off)
+                row[N0] = n0[0] * c + n0[dim - 1] * s
+                row[N0 + dim - 1] = -n0[0] * s + n0[dim - 1] * c
+                row[OMEGA] = vel
+                row[ALPHA] = acc
+            else:
+                for d in range(dim):
+                    row[P0 + d] = p0[d] + off * n0[d]
+                    row[V0 + d] = vel * n0[d]
+                    row[A0 + d] = acc * n0[d]
 
     def _rebuild(self):
         """Reorder by cell and rebuild the Verlet lists (enlarging them if they overflow)."""
