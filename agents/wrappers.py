@@ -94,11 +94,15 @@ def resolve(spec):
 
 
 def apply(env, spec):
-    """``env`` wrapped as ``spec`` says (None: unchanged)."""
+    """``env`` wrapped as ``spec`` says: one spec, or a list applied in order (rl-zoo3's
+    ``env_wrapper`` list), e.g. ``[{"agents.wrappers.ResidualAction": {}},
+    {"gymnasium.wrappers.FrameStackObservation": {"stack_size": 3}}]``. None: unchanged."""
     if spec is None:
         return env
-    cls, kwargs = resolve(spec)
-    return cls(env, **kwargs)
+    for one in (spec if isinstance(spec, list) else [spec]):
+        cls, kwargs = resolve(one)
+        env = cls(env, **kwargs)
+    return env
 
 
 class Wrap:
@@ -106,7 +110,8 @@ class Wrap:
 
     def __init__(self, spec):
         self.spec = spec
-        resolve(spec)              # fail here, not in a worker
+        for one in (spec if isinstance(spec, list) else [spec]):
+            resolve(one)           # fail here, not in a worker
 
     def __call__(self, env):
         return apply(env, self.spec)

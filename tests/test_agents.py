@@ -120,6 +120,13 @@ def test_residual_wrapper_zero_correction_is_the_base():
         ResidualAction(env, base="pid")
     with pytest.raises(ValueError, match="env_wrapper"):
         resolve({"agents.wrappers.Nope": {}})
+    # a list of wrappers applies in order: residual, then 3 stacked frames
+    from agents.wrappers import apply
+    stacked = apply(gym.make("sph_gym/WaveAbsorb-v0", **kw),
+                    [{"agents.wrappers.ResidualAction": {"scale": 0.3}},
+                     {"gymnasium.wrappers.FrameStackObservation": {"stack_size": 3}}])
+    obs, _ = stacked.reset(seed=3)
+    assert obs.shape == (3, wrapped.observation_space.shape[0])
 
 
 def test_train_and_evaluate_with_env_wrapper(tmp_path):
