@@ -75,7 +75,10 @@ def schedule(name, value):
     """A constant, or rl-zoo3's ``lin_<v>``: decays linearly from v to 0 over training."""
     if isinstance(value, str):
         if not value.startswith("lin_"):
-            raise SystemExit(f"{name} must be a number or 'lin_<number>', got {value!r}")
+            try:
+                return float(value)    # YAML 1.1 reads 3e-4 (no dot) as a string
+            except ValueError:
+                raise SystemExit(f"{name} must be a number or 'lin_<number>', got {value!r}")
         try:
             v0 = float(value[4:])
         except ValueError:

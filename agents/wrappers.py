@@ -27,27 +27,36 @@ def make_base(name, env):
     raise ValueError(f"base must be one of {BASES}, got {name!r}")
 
 
+KINDS = ("add", "gain")
+
+
 class ResidualAction(gym.Wrapper):
-    """The wall command is ``clip(base(obs, info) + scale * a, -1, 1)``.
+    """The wall command is ``clip(base(obs, info) + scale * a, -1, 1)`` (``kind="add"``) or
+    ``clip(base(obs, info) * (1 + scale * a), -1, 1)`` (``kind="gain"``: the agent schedules
+    the base controller's gain, so where the base is still -- a calm tank -- exploration
+    makes no waves).
 
     Args:
         env: a sph_gym flume environment.
         base: the scripted controller the agent corrects (``"linear_absorber"`` for
             WaveAbsorb-v0, ``"biesel_sine"`` for WaveMachine-v0, or ``"zero"``).
-        scale: the largest correction, as a fraction of ``max_speed`` (in (0, 2]). Small
-            values keep exploration from disturbing the tank; the agent cannot move further
-            than ``scale`` from the base.
+        scale: the largest correction (in (0, 2]): a fraction of ``max_speed`` for "add", of
+            the base's gain for "gain". Small values keep exploration from disturbing the
+            tank; the agent cannot move further than ``scale`` from the base.
+        kind: "add" or "gain".
 
     Action space: ``Box(-1, 1, (1,))``, the correction over ``scale``. Observation space: the
     env's observation with the base's command (in [-1, 1]) appended, so the agent sees what
     it is correcting. ``info["base_action"]`` and ``info["action"]`` give both commands.
     """
 
-    def __init__(self, env, base="linear_absorber", scale=0.3):
+    def __init__(self, env, base="linear_absorber", scale=0.3, kind="add"):
         super().__init__(env)
         if not (isinstance(scale, (int, float)) and 0 < scale <= 2):
             raise ValueError(f"scale must be a number in (0, 2], got {scale!r}")
-        self.base_name, self.scale = base, float(scale)
+        if kind not in KINDS:
+            raise ValueError(f"kind must be one of {KINDS}, got {kind!r}")
+        self.base_name, self.scale, self.kind = base, float(scale), kind
         self.base = make_base(base, env)
         lo, hi = env.observation_space.low, env.observation_space.high
         self.observation_space = gym.spaces.Box(np.append(lo, -1.0).astype(np.float32),
@@ -69,7 +78,9 @@ class ResidualAction(gym.Wrapper):
         a = np.asarray(action, dtype=np.float64).reshape(-1)
         if a.size != 1 or not np.isfinite(a[0]):
             raise ValueError(f"action must be one finite number, got {action!r}")
-        total = np.clip(self._base_action + self.scale * np.clip(a, -1.0, 1.0), -1.0, 1.0)
+        a = self.scale * np.clip(a, -1.0, 1.0)
+        b = self._base_action
+        total = np.clip(b * (1.0 + a) if self.kind == "gain" else b + a, -1.0, 1.0)
         obs, r, term, trunc, info = self.env.step(total.astype(np.float32))
         info = dict(info, base_action=float(self._base_action[0]), action=float(total[0]))
         return self._observe(obs, info), r, term, trunc, info

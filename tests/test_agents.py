@@ -71,6 +71,7 @@ def test_lin_schedule_and_bad_schedule():
     lr = schedule("learning_rate", "lin_3e-4")
     assert lr(1.0) == pytest.approx(3e-4) and lr(0.5) == pytest.approx(1.5e-4) and lr(0.0) == 0.0
     assert schedule("learning_rate", 1e-3) == 1e-3
+    assert schedule("learning_rate", "3e-4") == 3e-4        # as YAML reads --set learning_rate=3e-4
     with pytest.raises(SystemExit, match="learning_rate"):
         schedule("learning_rate", "cosine_3e-4")
 
@@ -118,6 +119,13 @@ def test_residual_wrapper_zero_correction_is_the_base():
         ResidualAction(env, scale=0.0)
     with pytest.raises(ValueError, match="base"):
         ResidualAction(env, base="pid")
+    with pytest.raises(ValueError, match="kind"):
+        ResidualAction(env, kind="mul")
+    # kind="gain": a full correction doubles the absorber's gain
+    gained = ResidualAction(gym.make("sph_gym/WaveAbsorb-v0", **kw), scale=1.0, kind="gain")
+    R_gain, *_ = rollout(gained, FullCorrection(), seed=3)
+    R_double, *_ = rollout(env, LinearAbsorber(env, gain=2.0), seed=3)
+    assert R_gain == pytest.approx(R_double, rel=1e-9)
     with pytest.raises(ValueError, match="env_wrapper"):
         resolve({"agents.wrappers.Nope": {}})
     # a list of wrappers applies in order: residual, then 3 stacked frames
