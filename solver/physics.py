@@ -191,6 +191,7 @@ def forces_pairs(x, v, rho, p, inv_rho, pr2, nbr, nnbr, slab, dim, kernel, kc, p
     nu = prm[P_NU]
     g = prm[P_G]
     alpha_w = prm[P_WALL_ALPHA]
+    av = 2.0 * alpha * c0 * hs     # Pi_ij = -av vr / ((r^2 + eps) (rho_i + rho_j)) for vr < 0
     zi = dim - 1
     nplanes = planes.shape[0]
     nsl = slab.shape[0] - 1
@@ -223,10 +224,9 @@ def forces_pairs(x, v, rho, p, inv_rho, pr2, nbr, nnbr, slab, dim, kernel, kc, p
                     v1 = vi1 - v[j, 1]
                     v2 = (vi2 - v[j, 2]) if dim == 3 else 0.0
                     vr = v0 * r0 + v1 * r1 + v2 * r2
-                    coef = pi_r2 + pr2[j]
-                    if vr < 0.0:
-                        mu = hs * vr / (rr + eps)
-                        coef -= 2.0 * alpha * c0 * mu / (rhoi + rho[j])
+                    # artificial viscosity for approaching pairs only, branch-free: about
+                    # half the pairs approach, in no order a branch predictor could learn
+                    coef = pi_r2 + pr2[j] - av * min(vr, 0.0) / ((rr + eps) * (rhoi + rho[j]))
                     # a_i -= m coef grad_i W = + m coef f r_ij; a_j gets the opposite
                     sc = m * coef * f
                     ax += sc * r0

@@ -21,7 +21,7 @@ from solver.scene import _check_range
 from ..presets import PRESETS
 
 G = 9.81  # m/s^2
-SOLVER_CACHE_VERSION = "6"   # bump when the solver's numerics change (invalidates caches)
+SOLVER_CACHE_VERSION = "7"   # bump when the solver's numerics change (invalidates caches)
 
 
 def default_cache_dir():
