@@ -73,11 +73,19 @@ class Zero:
 
 class LinearAbsorber:
     """The classic linear absorber: the wall moves with the shallow-water particle velocity of
-    a wave arriving at it, U = -sqrt(g/d) eta_wall (wall at x = 0 facing +x)."""
+    a wave arriving at it, U = -gain sqrt(g/d) eta_wall (wall at x = 0 facing +x).
 
-    def __init__(self, env, gain=1.0):
+    ``deadband`` (m, default 0): elevations within +-deadband count as calm, and the band is
+    subtracted from larger ones (a continuous soft threshold), so that the SPH surface's
+    particle-scale noise (~0.1 dx) does not jitter the wall."""
+
+    def __init__(self, env, gain=1.0, deadband=0.0):
         self.env = env.unwrapped
-        self.gain = float(gain)
+        if not (math.isfinite(gain) and gain > 0):
+            raise ValueError(f"gain must be a finite number > 0, got {gain!r}")
+        if not (math.isfinite(deadband) and 0 <= deadband < self.env.depth):
+            raise ValueError(f"deadband must be in [0, depth) m, got {deadband!r}")
+        self.gain, self.deadband = float(gain), float(deadband)
 
     def reset(self, obs=None, info=None):
         pass
@@ -85,6 +93,7 @@ class LinearAbsorber:
     def __call__(self, obs, info):
         e = self.env
         eta = e.wall_elevation()
+        eta = math.copysign(max(abs(eta) - self.deadband, 0.0), eta)
         u = -self.gain * math.sqrt(G / e.depth) * eta
         return np.array([np.clip(u / e.max_speed, -1, 1)], dtype=np.float32)
 

@@ -141,6 +141,22 @@ def test_linear_absorber_beats_nothing():
     assert R_a > 1.3 * R_0
 
 
+def test_linear_absorber_deadband():
+    """A deadband wider than any wave keeps the wall still (the zero policy's return, exactly);
+    one below the wave height still absorbs; out-of-range settings are refused by name."""
+    env = gym.make("sph_gym/WaveAbsorb-v0", episode_seconds=3.0)
+    opts = {"mode": 1, "amplitude": 0.015}
+    R_0, *_ = rollout(env, Zero(), seed=0, options=opts)
+    R_wide, *_ = rollout(env, LinearAbsorber(env, deadband=0.1), seed=0, options=opts)
+    R_narrow, *_ = rollout(env, LinearAbsorber(env, deadband=0.0005), seed=0, options=opts)
+    assert R_wide == R_0
+    assert R_narrow > 1.2 * R_0
+    with pytest.raises(ValueError, match="deadband"):
+        LinearAbsorber(env, deadband=-0.001)
+    with pytest.raises(ValueError, match="gain"):
+        LinearAbsorber(env, gain=0.0)
+
+
 def test_render_rgb_array_and_record_video(tmp_path):
     env = gym.make("sph_gym/WaveMachine-v0", render_mode="rgb_array", episode_seconds=0.3)
     env = gym.wrappers.RecordVideo(env, str(tmp_path), episode_trigger=lambda e: True,
