@@ -98,6 +98,8 @@ def main(argv=None):
     else:
         baselines = {"linear_absorber": LinearAbsorber(env), "zero": Zero()}
     policies = {f"{cfg['algo']}": ModelPolicy(model, vecnorm), **baselines}
+    if spec is not None:
+        print(f"the model acts through {spec} (as in training); the baselines act directly")
     returns = {name: [] for name in policies}
     for name, pol in policies.items():
         for ep in range(args.episodes):

@@ -187,3 +187,18 @@ def test_zero_init_action_starts_at_the_base(algo):
     rng = np.random.default_rng(0)
     for o in [obs] + [rng.uniform(-1, 1, obs.shape).astype(np.float32) for _ in range(3)]:
         assert model.predict(o, deterministic=True)[0][0] == 0.0
+
+
+def test_waveabsorb_ppo_yml_is_the_residual_gain_agent(tmp_path):
+    """The WaveAbsorb-v0 PPO entry trains through the residual-gain wrapper with gSDE and a
+    zero-initialised action (the configuration behind the README's figure), and evaluates."""
+    out = tmp_path / "ppo_wa"
+    run(["agents.train", "--algo", "ppo", "--env", "sph_gym/WaveAbsorb-v0", "--timesteps", "64",
+         "--out", str(out), "--eval-freq", "64", "--eval-episodes", "1", "--env-kwargs", ENV_KW,
+         "--no-progress"] + SMALL["ppo"])
+    cfg = json.loads((out / "config.json").read_text())
+    assert cfg["env_wrapper"]["agents.wrappers.ResidualAction"]["kind"] == "gain"
+    assert cfg["hyperparams"]["use_sde"] == "True" and cfg["n_envs"] == 1
+    ev = run(["agents.evaluate", "--model", str(out / "best_model.zip"), "--episodes", "1",
+              "--no-video"])
+    assert "acts through" in ev and "linear_absorber" in ev

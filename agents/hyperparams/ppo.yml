@@ -12,15 +12,25 @@ sph_gym/WaveMachine-v0:
   clip_range: 0.2
   n_epochs: 10
   policy_kwargs: "dict(net_arch=[64, 64], log_std_init=-1.0)"
+# WaveAbsorb-v0: the linear absorber is within a few per cent of what any wall can do
+# (benchmarks/absorber_variants.py), and a policy learned from scratch loses more to its own
+# exploration noise than that. So the agent schedules the absorber's gain (a residual policy,
+# agents/wrappers.py), starting at gain 1 (zero_init_action), with state-dependent exploration
+# (gSDE, resampled once per 200-step episode) instead of per-step noise that jitters the wall.
 sph_gym/WaveAbsorb-v0:
-  n_envs: 2
+  n_envs: 1
   policy: MlpPolicy
   normalize: true
-  n_steps: 512
-  batch_size: 128
+  env_wrapper:
+    agents.wrappers.ResidualAction: {base: linear_absorber, scale: 0.5, kind: gain}
+  zero_init_action: true
+  n_steps: 2048
+  batch_size: 256
   gamma: 0.98
   gae_lambda: 0.95
-  learning_rate: 3.0e-4
+  learning_rate: 1.0e-4
   ent_coef: 0.0
-  n_epochs: 10
-  policy_kwargs: "dict(net_arch=[64, 64], log_std_init=-1.0)"
+  n_epochs: 5
+  use_sde: true
+  sde_sample_freq: 200
+  policy_kwargs: "dict(net_arch=[64, 64], log_std_init=-3)"
