@@ -116,7 +116,16 @@ def main(argv=None):
     _plot(os.path.join(out, "evaluation.png"), returns, env_id)
     curve = os.path.join(folder, "evaluations.npz")
     if os.path.exists(curve):
-        _plot_curve(os.path.join(out, "training_curve.png"), curve, returns, env_id)
+        # the baselines on the training-time evaluation's own episodes (agents.train reseeds
+        # its eval env with seed + 10000 before every evaluation), so the curve compares like
+        # with like
+        with np.load(curve) as f:
+            n_eval = f["results"].shape[1]
+        eval_returns = {}
+        for name, pol in baselines.items():
+            eval_returns[name] = [rollout(env, pol, seed=cfg.get("seed", 0) + 10_000 if k == 0 else None)[0]
+                                  for k in range(n_eval)]
+        _plot_curve(os.path.join(out, "training_curve.png"), curve, eval_returns, env_id)
     if not args.no_video:
         from solver.io import write_video
         venv = apply(gym.make(env_id, render_mode="rgb_array", **kw), spec)
@@ -144,21 +153,32 @@ def _plot(path, returns, env_id):
     plt.close(fig)
 
 
-def _plot_curve(path, npz, returns, env_id):
-    """EvalCallback's log (mean evaluation return against env steps), baselines as lines."""
+def _plot_curve(path, npz, baseline_returns, env_id):
+    """EvalCallback's log (mean evaluation return against env steps), with the baselines'
+    means on the same episodes as lines; a baseline far below the rest is named, off scale."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     import numpy as np
     with np.load(npz) as f:
         steps, res = f["timesteps"], f["results"]
+    agent = res.mean(axis=1)
+    means = {name: float(np.mean(rs)) for name, rs in baseline_returns.items()}
+    near = [m for m in means.values() if m > agent.min() - 3 * max(np.ptp(agent), 0.5)]
+    lo = min([agent.min()] + near)
+    hi = max([agent.max()] + near)
+    pad = 0.15 * max(hi - lo, 0.2)
     fig, ax = plt.subplots(figsize=(6, 3.5), constrained_layout=True)
-    ax.plot(steps, res.mean(axis=1), "o-", label="agent (EvalCallback)")
-    for k, (name, rs) in enumerate(list(returns.items())[1:]):
-        ax.axhline(np.mean(rs), color=f"C{k + 1}", ls="--", label=name)
+    ax.plot(steps, agent, "o-", label="agent (training-time evaluation)")
+    for k, (name, m) in enumerate(means.items()):
+        if lo - pad <= m <= hi + pad:
+            ax.axhline(m, color=f"C{k + 1}", ls="--", label=f"{name} ({m:.2f})")
+        else:
+            ax.plot([], [], color=f"C{k + 1}", ls="--", label=f"{name} ({m:.1f}, off scale)")
+    ax.set_ylim(lo - pad, hi + pad)
     ax.set_xlabel("environment steps")
-    ax.set_ylabel("episode return")
-    ax.set_title(env_id)
+    ax.set_ylabel(f"mean return, {res.shape[1]} episodes")
+    ax.set_title(f"{env_id}: the same episodes at every evaluation")
     ax.legend(fontsize=8)
     fig.savefig(path, dpi=110)
     plt.close(fig)
