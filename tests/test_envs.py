@@ -159,7 +159,8 @@ def test_linear_absorber_deadband():
 
 def test_render_rgb_array_and_record_video(tmp_path):
     env = gym.make("sph_gym/WaveMachine-v0", render_mode="rgb_array", episode_seconds=0.3)
-    env = gym.wrappers.RecordVideo(env, str(tmp_path), episode_trigger=lambda e: True,
+    video_dir = tmp_path / "videos"  # RecordVideo warns when its folder already exists
+    env = gym.wrappers.RecordVideo(env, str(video_dir), episode_trigger=lambda e: True,
                                    disable_logger=True)
     env.reset(seed=0)
     frame = env.render()
@@ -170,7 +171,7 @@ def test_render_rgb_array_and_record_video(tmp_path):
         *_, term, trunc, _ = env.step(np.ones(1, dtype=np.float32))
         done = term or trunc
     env.close()
-    assert any(p.suffix == ".mp4" for p in tmp_path.iterdir())
+    assert any(p.suffix == ".mp4" for p in video_dir.iterdir())
 
 
 def test_async_vector_env():
