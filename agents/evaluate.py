@@ -178,7 +178,7 @@ def _plot_curve(path, npz, baseline_returns, env_id):
     ax.set_ylim(lo - pad, hi + pad)
     ax.set_xlabel("environment steps")
     ax.set_ylabel(f"mean return, {res.shape[1]} episodes")
-    ax.set_title(f"{env_id}: the same episodes at every evaluation")
+    ax.set_title(f"{env_id}: the same episodes at every evaluation", fontsize=10)
     ax.legend(fontsize=8)
     fig.savefig(path, dpi=110)
     plt.close(fig)

@@ -1,17 +1,20 @@
 # rl-zoo3 layout: one entry per environment id. n_envs: SubprocVecEnv workers.
+# WaveMachine-v0: one worker with long rollouts (2048 steps = 10 episodes) and a learning rate
+# decaying to 0 over --timesteps (lin_: run 200k steps); from 2 workers x 512 steps at a
+# constant 3e-4 the policy stalled at 40 % of the Biesel sine.
 sph_gym/WaveMachine-v0:
-  n_envs: 2
+  n_envs: 1
   policy: MlpPolicy
   normalize: true
-  n_steps: 512
-  batch_size: 128
+  n_steps: 2048
+  batch_size: 64
   gamma: 0.98
   gae_lambda: 0.95
-  learning_rate: 3.0e-4
+  learning_rate: lin_1.0e-3
   ent_coef: 0.0
   clip_range: 0.2
   n_epochs: 10
-  policy_kwargs: "dict(net_arch=[64, 64], log_std_init=-1.0)"
+  policy_kwargs: "dict(net_arch=[64, 64], log_std_init=-1.5)"
 # WaveAbsorb-v0: the linear absorber is within a few per cent of what any wall can do
 # (benchmarks/absorber_variants.py), and a policy learned from scratch loses more to its own
 # exploration noise than that. So the agent schedules the absorber's gain (a residual policy,
