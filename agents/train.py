@@ -208,7 +208,8 @@ def main(argv=None):
             import tqdm  # noqa: F401
         except ImportError:
             progress = False
-    write_config(out, args, env_kwargs, model, n_envs, normalize, hp, None, wrapper)  # evaluable mid-run
+    write_config(out, args, env_kwargs, model, n_envs, normalize, hp, None, wrapper,
+                 zero_init)  # evaluable mid-run
     t0 = time.perf_counter()
     model.learn(total_timesteps=args.timesteps, callback=callbacks, progress_bar=progress,
                 reset_num_timesteps=reset, tb_log_name=args.algo)
@@ -216,7 +217,7 @@ def main(argv=None):
     model.save(os.path.join(out, "model.zip"))
     if normalize:
         env.save(os.path.join(out, "vecnormalize.pkl"))
-    write_config(out, args, env_kwargs, model, n_envs, normalize, hp, wall, wrapper)
+    write_config(out, args, env_kwargs, model, n_envs, normalize, hp, wall, wrapper, zero_init)
     print(f"trained {args.algo} on {args.env}: {model.num_timesteps} steps in {wall:.0f} s "
           f"({model.num_timesteps / max(wall, 1e-9):.0f} steps/s); wrote {out}/model.zip")
     env.close()
@@ -242,11 +243,12 @@ def zero_action_layer(model):
             layer.bias.zero_()
 
 
-def write_config(out, args, env_kwargs, model, n_envs, normalize, hp, wall_s, wrapper=None):
+def write_config(out, args, env_kwargs, model, n_envs, normalize, hp, wall_s, wrapper=None,
+                 zero_init=False):
     """config.json beside the models: what agents.evaluate needs to rebuild the env.
     Written before training (wall_s null) and again after it."""
     cfg = {"algo": args.algo, "env": args.env, "env_kwargs": env_kwargs, "env_wrapper": wrapper,
-           "seed": args.seed,
+           "zero_init_action": zero_init, "seed": args.seed,
            "timesteps": int(model.num_timesteps), "n_envs": n_envs, "normalize": normalize,
            "hyperparams": {k: repr(v) for k, v in hp.items()}, "wall_s": wall_s,
            "max_minutes": args.max_minutes, "torch_threads": args.torch_threads}

@@ -189,16 +189,21 @@ def test_zero_init_action_starts_at_the_base(algo):
         assert model.predict(o, deterministic=True)[0][0] == 0.0
 
 
-def test_waveabsorb_ppo_yml_is_the_residual_gain_agent(tmp_path):
-    """The WaveAbsorb-v0 PPO entry trains through the residual-gain wrapper with gSDE and a
-    zero-initialised action (the configuration behind the README's figure), and evaluates."""
-    out = tmp_path / "ppo_wa"
-    run(["agents.train", "--algo", "ppo", "--env", "sph_gym/WaveAbsorb-v0", "--timesteps", "64",
+@pytest.mark.parametrize("env_id,base", [("sph_gym/WaveAbsorb-v0", "linear_absorber"),
+                                         ("sph_gym/WaveMachine-v0", "biesel_sine")])
+def test_ppo_yml_is_the_residual_gain_agent(tmp_path, env_id, base):
+    """Both PPO entries train through the residual-gain wrapper on their baseline with gSDE
+    and a zero-initialised action (the configurations behind the README's figures), record
+    that in config.json, and evaluate through the same wrapper."""
+    out = tmp_path / "ppo"
+    run(["agents.train", "--algo", "ppo", "--env", env_id, "--timesteps", "64",
          "--out", str(out), "--eval-freq", "64", "--eval-episodes", "1", "--env-kwargs", ENV_KW,
          "--no-progress"] + SMALL["ppo"])
     cfg = json.loads((out / "config.json").read_text())
-    assert cfg["env_wrapper"]["agents.wrappers.ResidualAction"]["kind"] == "gain"
+    wrapper = cfg["env_wrapper"]["agents.wrappers.ResidualAction"]
+    assert wrapper["kind"] == "gain" and wrapper["base"] == base
     assert cfg["hyperparams"]["use_sde"] == "True" and cfg["n_envs"] == 1
+    assert cfg["zero_init_action"] is True
     ev = run(["agents.evaluate", "--model", str(out / "best_model.zip"), "--episodes", "1",
               "--no-video"])
-    assert "acts through" in ev and "linear_absorber" in ev
+    assert "acts through" in ev and base in ev

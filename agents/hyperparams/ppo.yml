@@ -1,20 +1,28 @@
 # rl-zoo3 layout: one entry per environment id. n_envs: SubprocVecEnv workers.
-# WaveMachine-v0: one worker with long rollouts (2048 steps = 10 episodes) and a learning rate
-# decaying to 0 over --timesteps (lin_: run 200k steps); from 2 workers x 512 steps at a
-# constant 3e-4 the policy stalled at 40 % of the Biesel sine.
+# WaveMachine-v0: a residual policy -- the agent schedules the Biesel sine's gain in [0.5, 1.5]
+# (agents/wrappers.py), starting at gain 1 (zero_init_action), with gSDE resampled once per
+# 200-step episode. It corrects the solver's wave-height deficit per target and beat the
+# Biesel sine on 7 of 10 held-out episodes (README). From scratch, the best settings found were
+# n_steps 2048, batch_size 64, learning_rate lin_1.0e-3, log_std_init -1.5 (no wrapper, no gSDE):
+# as good as the sine on large targets, as bad as no wave on small ones.
 sph_gym/WaveMachine-v0:
   n_envs: 1
   policy: MlpPolicy
   normalize: true
+  env_wrapper:
+    agents.wrappers.ResidualAction: {base: biesel_sine, scale: 0.5, kind: gain}
+  zero_init_action: true
   n_steps: 2048
-  batch_size: 64
+  batch_size: 256
   gamma: 0.98
   gae_lambda: 0.95
-  learning_rate: lin_1.0e-3
+  learning_rate: 3.0e-4
   ent_coef: 0.0
   clip_range: 0.2
-  n_epochs: 10
-  policy_kwargs: "dict(net_arch=[64, 64], log_std_init=-1.5)"
+  n_epochs: 5
+  use_sde: true
+  sde_sample_freq: 200
+  policy_kwargs: "dict(net_arch=[64, 64], log_std_init=-3)"
 # WaveAbsorb-v0: the linear absorber is within a few per cent of what any wall can do
 # (benchmarks/absorber_variants.py), and a policy learned from scratch loses more to its own
 # exploration noise than that. So the agent schedules the absorber's gain (a residual policy,
