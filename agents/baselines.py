@@ -9,8 +9,6 @@ import numpy as np
 
 from solver import theory
 
-G = 9.81
-
 
 class SineWall:
     """A sinusoidal paddle: position (S/2) r(t) sin(w t), S the stroke (m, peak to peak at the
@@ -43,7 +41,7 @@ class SineWall:
 
 class BieselSine(SineWall):
     """The sine that linear wavemaker theory says makes the episode's target wave:
-    S = H* / (H/S)_Biesel(k d) at the target period (physics.md section 4)."""
+    S = H* / (H/S)_Biesel(k d) at the target period (docs/physics.md, "Wavemakers")."""
 
     def __init__(self, env, ramp_periods=1.0, period_factor=1.0):
         self.period_factor = period_factor
@@ -94,7 +92,7 @@ class LinearAbsorber:
         e = self.env
         eta = e.wall_elevation()
         eta = math.copysign(max(abs(eta) - self.deadband, 0.0), eta)
-        u = -self.gain * math.sqrt(G / e.depth) * eta
+        u = -self.gain * math.sqrt(e.scene.physics.g / e.depth) * eta
         return np.array([np.clip(u / e.max_speed, -1, 1)], dtype=np.float32)
 
 
@@ -114,3 +112,14 @@ def rollout(env, policy, seed=None, options=None, record=None):
             record(env, obs, info)
         if term or trunc:
             return total, n, info
+
+
+# every scripted policy by name (agents.registry.ENV_BASELINES says which an env is compared with)
+BASELINES = {"biesel_sine": BieselSine, "linear_absorber": LinearAbsorber, "zero": Zero}
+
+
+def make_baseline(name, env):
+    """The scripted policy ``name`` (a key of BASELINES) for ``env``."""
+    if name not in BASELINES:
+        raise ValueError(f"base must be one of {sorted(BASELINES)}, got {name!r}")
+    return BASELINES[name](env)

@@ -56,10 +56,9 @@ def main(argv=None):
 
     import gymnasium as gym
     import numpy as np
-    from stable_baselines3 import PPO, SAC, TD3
-
     import sph_gym  # noqa: F401
-    from agents.baselines import BieselSine, LinearAbsorber, Zero, rollout
+    from agents.baselines import rollout
+    from agents.registry import algo_class, make_baselines
     folder = os.path.dirname(os.path.abspath(args.model))
     # beside the model, or one up for a checkpoint in <run>/checkpoints/
     cands = [os.path.join(folder, "config.json"), os.path.join(os.path.dirname(folder), "config.json")]
@@ -69,7 +68,7 @@ def main(argv=None):
                          f"the algorithm and env")
     with open(cfg_path) as f:
         cfg = json.load(f)
-    Algo = {"ppo": PPO, "sac": SAC, "td3": TD3}[cfg["algo"]]
+    Algo = algo_class(cfg["algo"])
     model = Algo.load(args.model, device="cpu")
     vecnorm = None
     if cfg.get("normalize"):
@@ -93,10 +92,7 @@ def main(argv=None):
         model_env = apply(gym.make(env_id, **kw), spec) if spec is not None else env
     except ValueError as e:
         raise SystemExit(f"{cfg_path}: {e}")
-    if "WaveMachine" in env_id:
-        baselines = {"biesel_sine": BieselSine(env), "zero": Zero()}
-    else:
-        baselines = {"linear_absorber": LinearAbsorber(env), "zero": Zero()}
+    baselines = make_baselines(env_id, env)
     policies = {f"{cfg['algo']}": ModelPolicy(model, vecnorm), **baselines}
     if spec is not None:
         print(f"the model acts through {spec} (as in training); the baselines act directly")

@@ -62,7 +62,8 @@ def main(argv=None):
         options["height"] = args.height
     if args.target_period is not None:
         options["period"] = args.target_period
-    is_machine = hasattr(u, "target_height")
+    from agents.registry import baseline_names
+    is_machine = "biesel_sine" in baseline_names(args.env)      # a task with a target wave
     for ep in range(args.episodes):
         if args.period is not None:
             policy = SineWall(env, args.stroke, args.period)
@@ -74,7 +75,7 @@ def main(argv=None):
         obs, info = env.reset(seed=args.seed + ep, options=options or None)
         policy.reset(obs, info)
         ts, eta, wall, frames, ret = [info["sim_time"]], [], [info["wall_position"]], [], 0.0
-        probe_x = getattr(u, "probe_x", 3 * u.depth)
+        probe_x = u.probe_x if is_machine else 3 * u.depth
         eta.append(u.elevation(probe_x))
         if render:
             frames.append(env.render())

@@ -20,8 +20,7 @@ import time
 import warnings
 
 from agents import require_sb3
-
-ALGOS = ("ppo", "sac", "td3")
+from agents.registry import ALGOS, algo_class
 BEST_VECNORMALIZE = "best_vecnormalize.pkl"   # the statistics best_model.zip was evaluated with
 
 
@@ -38,7 +37,7 @@ def load_hyperparams(algo, env_id):
 def parse(argv=None):
     p = argparse.ArgumentParser(prog="python -m agents.train", description=__doc__,
                                 formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("--algo", required=True, choices=ALGOS)
+    p.add_argument("--algo", required=True, choices=sorted(ALGOS))
     p.add_argument("--env", default="sph_gym/WaveMachine-v0")
     p.add_argument("--timesteps", type=int, default=100_000)
     p.add_argument("--n-envs", type=int, default=None, help="parallel envs (default: from the yml)")
@@ -111,7 +110,6 @@ def main(argv=None):
     import numpy as np
     import torch
     import yaml
-    from stable_baselines3 import PPO, SAC, TD3
     from stable_baselines3.common.callbacks import CallbackList, CheckpointCallback
     from stable_baselines3.common.env_util import make_vec_env
     from stable_baselines3.common.noise import NormalActionNoise
@@ -165,7 +163,7 @@ def main(argv=None):
         hp["action_noise"] = NormalActionNoise(np.zeros(1), noise_std * np.ones(1))
     elif noise_type is not None:
         raise SystemExit(f"noise_type must be 'normal', got {noise_type!r}")
-    Algo = {"ppo": PPO, "sac": SAC, "td3": TD3}[args.algo]
+    Algo = algo_class(args.algo)
     try:
         import tensorboard  # noqa: F401
         tb = os.path.join(out, "tb")

@@ -12,19 +12,7 @@ import importlib
 import gymnasium as gym
 import numpy as np
 
-BASES = ("linear_absorber", "biesel_sine", "zero")
-
-
-def make_base(name, env):
-    """The scripted policy ``name`` (one of BASES) for ``env``."""
-    from agents.baselines import BieselSine, LinearAbsorber, Zero
-    if name == "linear_absorber":
-        return LinearAbsorber(env)
-    if name == "biesel_sine":
-        return BieselSine(env)
-    if name == "zero":
-        return Zero()
-    raise ValueError(f"base must be one of {BASES}, got {name!r}")
+from agents.baselines import make_baseline as make_base
 
 
 KINDS = ("add", "gain")

@@ -35,15 +35,15 @@ def configs(quick):
         for dx in levels:
             out.append((case, f"dx={dx:.4g}", {"dx": dx}))
         for cf in ((5.0, 20.0) if not quick else (5.0,)):
-            out.append((case, f"c0={cf:g} v_ref", {"dx": b, "physics": {"c0_factor": cf}}))
-        out.append((case, "kernel=muller", {"dx": b, "physics": {"kernel": "muller"}}))
-        out.append((case, "eos=linear", {"dx": b, "physics": {"eos": "linear"}}))
+            out.append((case, f"c0={cf:g} v_ref", {"dx": b, "scheme": {"c0_factor": cf}}))
+        out.append((case, "kernel=muller", {"dx": b, "scheme": {"kernel": "muller"}}))
+        out.append((case, "eos=linear", {"dx": b, "scheme": {"eos": "linear"}}))
         if not quick:
-            out.append((case, "delta=0", {"dx": b, "physics": {"delta": 0.0}}))
+            out.append((case, "delta=0", {"dx": b, "scheme": {"delta": 0.0}}))
             # water's laminar viscosity on top of the artificial one: what the term costs
             out.append((case, "laminar nu=1e-6", {"dx": b, "physics": {"nu": 1.0e-6}}))
             out.append((case, "fast preset", {"dx": dx_levels[case][0],
-                                              "physics": {"c0_factor": 5.0, "alpha": 0.05}}))
+                                              "scheme": {"c0_factor": 5.0, "alpha": 0.05}}))
             if case in ("piston", "flap"):     # an absorbing zone instead of a long tank
                 out.append((case, "no absorber", {"dx": b, "absorber": False}))
                 out.append((case, "no absorber, long tank", {"dx": b, "absorber": False,
@@ -51,20 +51,6 @@ def configs(quick):
             if case in ("dam_break", "hydrostatic", "standing_wave"):
                 out.append((case, "3-D", {"dx": dx_levels[case][0], "dim": 3}))
     return out
-
-
-def with_defaults(case, kw):
-    """Fill the scene's default physics under a partial override (alpha etc. stay per scene)."""
-    from solver import scenes
-    builder = {"piston": scenes.wave_machine, "flap": scenes.wave_machine,
-               "standing_wave": scenes.standing_wave, "dam_break": scenes.dam_break,
-               "hydrostatic": scenes.hydrostatic_tank}[case]
-    phys = kw.get("physics")
-    if phys is not None:
-        base = builder().physics
-        from dataclasses import asdict
-        kw = dict(kw, physics={**asdict(base), **phys})
-    return kw
 
 
 def main(argv=None):
@@ -80,7 +66,7 @@ def main(argv=None):
     for case, label, kw in configs(a.quick):
         t0 = time.perf_counter()
         try:
-            r = CASES[case](**with_defaults(case, kw))
+            r = CASES[case](**kw)
             status = "ok"
         except SimulationError as e:
             r = {"error": float("nan"), "value": float("nan"), "reference": float("nan"), "n": 0,
@@ -102,7 +88,7 @@ def main(argv=None):
     _plot(os.path.join(a.out, f"{name}.png"), rows)
     md = [f"Command: `python benchmarks/speed_vs_error.py{' --quick' if a.quick else ''}` "
           f"({os.cpu_count()} cores, total {time.perf_counter() - t_all:.0f} s). Error: relative, "
-          "against physics.md (Biesel height, dispersion period, Martin & Moyce front RMS with "
+          "against docs/physics.md (Biesel height, dispersion period, Martin & Moyce front RMS with "
           "T shifted +0.175, rho0 g d). Cost: wall seconds per simulated second.\n",
           "| case | setting | error | wall s / sim s | particle-steps/s | particles | status |",
           "|---|---|---|---|---|---|---|"]

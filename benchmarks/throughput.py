@@ -32,7 +32,7 @@ cfg = json.loads({json.dumps(json.dumps(cfg))})
 kw = dict(cfg['kw'])
 sc = getattr(scenes, cfg['scene'])(**kw)
 sim = Simulation(sc)
-sim.advance(sim.h / sim.c0)            # compile (or load from cache) every kernel
+sim.advance(sim.stable_dt())            # compile (or load from cache) every kernel
 compile_s = time.perf_counter() - t0
 n0 = sim.n_steps
 t1 = time.perf_counter()

@@ -1,4 +1,5 @@
-"""sph-gym's SPH solver: weakly compressible SPH in 2-D and 3-D with moving-plane walls.
+"""sph-gym's SPH solver: SPH in 2-D and 3-D with moving-plane walls, one scheme per module
+behind a seam (``solver.schemes``; weakly compressible SPH is the first).
 
 Knows nothing about Gymnasium. Public API::
 
@@ -17,10 +18,11 @@ import os
 os.environ.setdefault("OMP_WAIT_POLICY", "PASSIVE")
 os.environ.setdefault("NUMBA_THREADING_LAYER_PRIORITY", "omp workqueue tbb")
 
-from . import scenes, theory  # noqa: E402
+from . import scenes, schemes, theory, wavemakers  # noqa: E402
 from .scene import Absorber, FluidBlock, Physics, Plane, Scene  # noqa: E402
+from .schemes import WCSPH  # noqa: E402
 from .simulation import Simulation, SimulationError, State  # noqa: E402
 
-__all__ = ["scenes", "theory", "Scene", "Physics", "Plane", "FluidBlock", "Absorber",
-           "Simulation", "SimulationError", "State"]
+__all__ = ["scenes", "schemes", "theory", "wavemakers", "Scene", "Physics", "WCSPH", "Plane",
+           "FluidBlock", "Absorber", "Simulation", "SimulationError", "State"]
 __version__ = "0.1.0"

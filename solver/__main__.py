@@ -1,7 +1,8 @@
 """``python -m solver run SCENE [--dim 2|3] [--dx DX] [--duration S] [--out DIR]``
 
 Runs a scene and prints one summary line: particles, steps, simulated s, wall s (compile time
-separate), particle-steps/s, max density error, particles lost. ``--out DIR`` writes probe CSVs,
+separate), particle-steps/s, max density error (a particle leaving the tank stops the run with
+an error instead: no particle is ever lost silently). ``--out DIR`` writes probe CSVs,
 a picture and a video of the run, and VTK files (with a .pvd collection) that ParaView opens.
 """
 import argparse
@@ -65,7 +66,7 @@ def main(argv=None):
         raise SystemExit(f"error: --fps must be > 0, got {args.fps}")
     t0 = time.perf_counter()
     sim = Simulation(scene, threads=args.threads)
-    sim.advance(min(scene.h / scene.c0, duration * 1e-3))     # compile the step kernels
+    sim.advance(min(sim.stable_dt(), duration * 1e-3))     # compile the step kernels
     compile_s = time.perf_counter() - t0
     n_steps0 = sim.n_steps
     frames, vtks, probes_t, probes = [], [], [], {f"x={p:g}m": [] for p in scene.probes}
@@ -102,11 +103,11 @@ def main(argv=None):
             bar.close()
     run_s = time.perf_counter() - t_run
     steps = sim.n_steps - n_steps0
-    lost = 0  # a particle leaving the tank raises SimulationError, so a finished run lost none
     summary = (f"{scene.name} dim={scene.dim} particles={sim.n} steps={sim.n_steps} "
                f"simulated_s={sim.time:.3f} wall_s={run_s:.2f} compile_s={compile_s:.2f} "
                f"particle_steps_per_s={sim.n * steps / max(run_s, 1e-9):.3g} "
-               f"max_density_error={sim.density_error():.4f} particles_lost={lost}")
+               f"max_density_error={sim.density_error():.4f} scheme={scene.scheme.name} "
+               f"dt_limit={sim.dt_limit}")
     if scene.name == "dam_break":
         summary += f" front_x={front_position(sim):.4f}m"
     print(summary)

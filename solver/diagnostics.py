@@ -3,58 +3,78 @@
 Surface height is measured as the *water column height*: the particle volume ``m/rho`` in a
 column of the tank divided by the column's plan area. It equals the free-surface height for a
 single-valued surface, ignores isolated spray in proportion to its volume, and needs no
-surface detection. Probes use a hat weight of half-width 2 dx along x, which reproduces a
-uniform lattice exactly.
+surface detection.
+
+Columns are hat-weighted along x (a triangle of half-width b) so that a particle crossing a
+bin edge does not jump the height by a particle's volume. Two choices make the weighting
+exact on a lattice of spacing dx (docs/physics.md, "Measuring the surface"):
+
+* b is a whole number of dx: the lattice sum of a hat of half-width m dx is its integral for
+  any offset (its Fourier transform, sinc^2, vanishes at every lattice frequency k/dx), so a
+  still surface reads flat in every bin. (A hat of half-width 2.3 dx rippled by 0.27 dx over
+  the 32 bins of a 1.2 m tank at d/30.)
+* near an end wall the part of the hat beyond the wall is folded back into the fluid (each
+  particle also counts at its mirror image), which is exact for the mirror-symmetric lattice
+  a wall sees and matches the wall's no-flux condition (d eta / dx = 0 there).
 """
 import math
 
 import numpy as np
 
+from .walls import N0, P0
 
-def _volumes(sim):
-    return sim.mass / sim._rho
+
+def _hat(u, b):
+    """Unit-area hat of half-width b at offsets u."""
+    return np.clip(1.0 - np.abs(u) / b, 0.0, None) / b
+
+
+def column_heights(sim, centres, half_width):
+    """Water column height (m, above the tank floor) at each of ``centres`` (m), hat-weighted
+    with half-width ``half_width`` (m), folded at the end walls."""
+    pt = sim.particles
+    xs = pt.x[:, 0]
+    vol = sim.mass / pt.rho
+    lo, hi = wall_extent(sim)
+    c = np.asarray(centres, dtype=float)
+    out = np.empty(len(c))
+    # chunk over centres to bound memory (N x centres weights)
+    for k0 in range(0, len(c), 64):
+        ck = c[k0:k0 + 64, None]
+        w = (_hat(xs[None, :] - ck, half_width) + _hat(2 * lo - xs[None, :] - ck, half_width)
+             + _hat(2 * hi - xs[None, :] - ck, half_width))
+        out[k0:k0 + 64] = w @ vol
+    return out / sim.scene.width + sim.scene.tank_lo[-1]
+
+
+def bin_half_width(sim, bin_width):
+    """The hat half-width for bins ``bin_width`` m wide: the bin width or 2 dx, whichever is
+    larger, rounded up to a whole number of dx."""
+    dx = sim.scene.dx
+    return dx * math.ceil(max(bin_width, 2.0 * dx) / dx - 1e-9)
 
 
 def surface_heights(sim, x_edges):
     """Column height (m) above the floor in each bin [x_edges[k], x_edges[k+1]): the particle
-    volume under a hat weight centred on the bin, of half-width max(bin width, 2 dx), divided
-    by the hat's area between the walls. The hat keeps a particle crossing a bin edge from
-    jumping the height by a particle's volume (at dx = d/10 that jump is ~8 % of the depth for
-    bins ~dx wide)."""
+    volume under a hat centred on the bin (``bin_half_width`` of the largest bin), over the
+    hat's area."""
     e = np.asarray(x_edges, dtype=float)
     if e.ndim != 1 or len(e) < 2 or not np.all(np.diff(e) > 0):
         raise ValueError("x_edges must be an increasing 1-D sequence of at least 2 values")
     centres = 0.5 * (e[1:] + e[:-1])
-    b = np.maximum(np.diff(e), 2.0 * sim.scene.dx)
-    xs = sim._x[:, 0]
-    vol = _volumes(sim)
-    lo, hi = wall_extent(sim)
-    out = np.empty(len(centres))
-    # chunk over bins to bound memory (N x bins weights)
-    for k0 in range(0, len(centres), 64):
-        c = centres[k0:k0 + 64, None]
-        bb = b[k0:k0 + 64, None]
-        w = np.clip(1.0 - np.abs(xs[None, :] - c) / bb, 0.0, None) / bb
-        frac = np.array([_hat_mass(hi - ci, bi) - _hat_mass(lo - ci, bi)
-                         for ci, bi in zip(c[:, 0], bb[:, 0])])
-        out[k0:k0 + 64] = (w @ vol) / (sim.scene.width * np.maximum(frac, 1e-9))
-    return out + sim.scene.tank_lo[-1]
+    return column_heights(sim, centres, bin_half_width(sim, float(np.max(np.diff(e)))))
 
 
 def probe(sim, x, half_width=None):
-    """Column height (m) above the floor at x, hat-weighted over +-half_width (default 2 dx)."""
+    """Column height (m) above the floor at x, hat-weighted over +-half_width (default 2 dx;
+    a whole number of dx reads a still lattice exactly)."""
     b = 2.0 * sim.scene.dx if half_width is None else float(half_width)
     if not b > 0:
         raise ValueError(f"half_width must be > 0 m, got {half_width!r}")
-    xs = sim._x[:, 0]
-    u = np.abs(xs - float(x))
-    w = np.clip(1.0 - u / b, 0.0, None) / b
-    # a hat cut by a wall: normalise by the part of it between the walls
     lo, hi = wall_extent(sim)
-    frac = _hat_mass(hi - x, b) - _hat_mass(lo - x, b)
-    if frac <= 1e-9:
+    if not (lo <= float(x) <= hi):
         raise ValueError(f"probe x={x} lies outside the fluid ({lo:.4g}..{hi:.4g} m)")
-    return float(np.sum(w * _volumes(sim)) / (sim.scene.width * frac)) + sim.scene.tank_lo[-1]
+    return float(column_heights(sim, [float(x)], b)[0])
 
 
 def wall_extent(sim, z=None):
@@ -65,9 +85,10 @@ def wall_extent(sim, z=None):
     if z is None:
         z = sc.depth if sc.depth is not None else 0.5 * (sc.tank_lo[-1] + sc.tank_hi[-1])
     lo, hi = sc.tank_lo[0], sc.tank_hi[0]
-    for k in range(sim._planes.shape[0]):
-        P = sim._planes[k, 0:dim]
-        n = sim._planes[k, 3:3 + dim]
+    table = sim.walls.planes
+    for k in range(table.shape[0]):
+        P = table[k, P0:P0 + dim]
+        n = table[k, N0:N0 + dim]
         if abs(n[0]) < 0.5:
             continue
         xw = P[0] - (z - P[dim - 1]) * n[dim - 1] / n[0]
@@ -78,19 +99,12 @@ def wall_extent(sim, z=None):
     return lo, hi
 
 
-def _hat_mass(u, b):
-    """Integral of the unit hat of half-width b from -inf to u."""
-    u = min(max(u, -b), b)
-    if u <= 0:
-        return 0.5 * (1 + u / b) ** 2
-    return 1 - 0.5 * (1 - u / b) ** 2
-
-
 def energy(sim):
+    """dict: kinetic, potential (relative to z = 0) and total mechanical energy (J; J/m in 2-D)."""
     g = sim.scene.physics.g
-    v2 = np.sum(sim._v ** 2)
-    ke = 0.5 * sim.mass * v2
-    pe = sim.mass * g * np.sum(sim._x[:, -1])
+    pt = sim.particles
+    ke = 0.5 * sim.mass * np.sum(pt.v ** 2)
+    pe = sim.mass * g * np.sum(pt.x[:, -1])
     return {"kinetic": float(ke), "potential": float(pe), "total": float(ke + pe)}
 
 
@@ -105,10 +119,18 @@ def wave_height(t, eta, period, t_start, t_end=None):
     if n_per < 1:
         raise ValueError(f"the window [{t_start}, {t_end}] s holds no whole period of {period} s")
     m = (t >= t_start) & (t <= t_start + n_per * period)
+    return harmonic_fit(t[m], eta[m], period)[0]
+
+
+def harmonic_fit(t, eta, period):
+    """Least-squares fit of eta(t) by c + a cos(w t) + b sin(w t), w = 2 pi / period: returns
+    the first-harmonic height H = 2 sqrt(a^2 + b^2) and the residual eta - fit."""
+    t = np.asarray(t, float)
+    eta = np.asarray(eta, float)
     w = 2 * math.pi / period
-    A = np.stack([np.ones(m.sum()), np.cos(w * t[m]), np.sin(w * t[m])], axis=1)
-    coef, *_ = np.linalg.lstsq(A, eta[m], rcond=None)
-    return 2.0 * math.hypot(coef[1], coef[2])
+    A = np.stack([np.ones_like(t), np.cos(w * t), np.sin(w * t)], axis=1)
+    coef, *_ = np.linalg.lstsq(A, eta, rcond=None)
+    return 2.0 * math.hypot(coef[1], coef[2]), eta - A @ coef
 
 
 def dominant_period(t, eta):
@@ -126,9 +148,10 @@ def front_position(sim, layer=None):
     """Dam-break surge front: the largest x of particles within ``layer`` (default 2 dx)
     of the floor, plus dx/2 (the particle's half-width)."""
     layer = 2.0 * sim.scene.dx if layer is None else layer
-    z = sim._x[:, -1] - sim.scene.tank_lo[-1]
+    x = sim.particles.x
+    z = x[:, -1] - sim.scene.tank_lo[-1]
     m = z < layer
-    return float(np.max(sim._x[m, 0]) + 0.5 * sim.scene.dx) if m.any() else float("nan")
+    return float(np.max(x[m, 0]) + 0.5 * sim.scene.dx) if m.any() else float("nan")
 
 
 def martin_moyce(a_in=None):

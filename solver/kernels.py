@@ -19,6 +19,7 @@ smooth gradient at r -> 0.
 All functions are Numba ``njit`` scalars, so the hot loop and the tests call the same code.
 """
 import math
+from collections import namedtuple
 
 import numpy as np
 from numba import njit
@@ -26,6 +27,17 @@ from numba import njit
 WENDLAND = 0
 MULLER = 1
 KERNELS = {"wendland": WENDLAND, "muller": MULLER}
+
+# what the Numba passes get: the kernel id, its support radius H (m) and kernel_constants(...)
+Kernel = namedtuple("Kernel", "kind H c")
+
+
+def make_kernel(name, dim, H):
+    """The ``Kernel`` tuple for kernel ``name`` (a key of KERNELS) in ``dim`` dimensions."""
+    if name not in KERNELS:
+        raise ValueError(f"kernel must be one of {sorted(KERNELS)}, got {name!r}")
+    kind = KERNELS[name]
+    return Kernel(kind, float(H), kernel_constants(kind, dim, H))
 
 
 def kernel_constants(kernel, dim, H):

@@ -30,7 +30,6 @@ def smooth_ramp(t, t_ramp):
 class Motion:
     """Base: a static wall. ``kind`` is TRANSLATE or ROTATE."""
     kind = TRANSLATE
-    stateful = False
 
     def at(self, t):
         """(offset, velocity, acceleration) at time t (s)."""
@@ -91,6 +90,8 @@ class Sine(Motion):
         return (A * r * s, A * (dr * s + r * w * c), A * (ddr * s + 2 * dr * w * c - r * w * w * s))
 
     def max_speed(self):
+        # the ramp adds A dr/dt = A pi / (2 ramp) at most to A w: with the default one-period
+        # ramp the peak is below 1.25 A w; 1.5 A w bounds it for ramps down to half a period
         return 2 * math.pi / self.period * self.amplitude * 1.5
 
     def max_offset(self):
@@ -154,7 +155,6 @@ class Commanded(Motion):
     _u: float = field(default=0.0, repr=False)
     _t0: float = field(default=0.0, repr=False)
     _dur: float = field(default=1e-9, repr=False)
-    stateful = True
 
     def __post_init__(self):
         _positive("max_offset", self.max_offset_)
@@ -204,6 +204,10 @@ class Commanded(Motion):
 
     def at(self, t):
         return self.advance_to(t)
+
+    def current(self):
+        """(offset, velocity, acceleration) where the wall is now (after the last step)."""
+        return self._x, self._v, self._a
 
     def max_speed(self):
         return self.max_speed_

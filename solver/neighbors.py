@@ -19,9 +19,14 @@ same particle and the same summation order for any thread count (``slab_starts``
 The source paper's spatial hash (its eq. 22) serves unbounded domains; our tanks are bounded,
 where a dense grid is faster and needs no hash collisions handling.
 """
+from collections import namedtuple
+
 import numpy as np
 from numba import njit, prange
 
+# what the pair passes get: half Verlet lists (nbr[i, :nnbr[i]] are the j > i near i) and the
+# slabs' first particle indices (``slab_starts``)
+Neighbours = namedtuple("Neighbours", "nbr nnbr slab")
 
 REACH = 2       # neighbour cells on each side
 CELL_FRACTION = 0.5   # cell side over the list radius H + skin (at least)
@@ -59,7 +64,7 @@ def sort_by_cell(x, lo, inv_cell, ncell, dim, cell_of, cell_start, order):
         cell_start[c + 1] += 1
     for c in range(nc):
         cell_start[c + 1] += cell_start[c]
-    # stable scatter: use cell_of as a running cursor copy
+    # stable scatter, with a copy of the cell offsets as running cursors
     cursor = cell_start[:-1].copy()
     for i in range(n):
         c = cell_of[i]
@@ -111,6 +116,28 @@ def slab_starts(cell_start, ncell, slab):
 
 def n_slabs(ncell):
     return (int(ncell[0]) + SLAB_COLUMNS - 1) // SLAB_COLUMNS
+
+
+@njit(cache=True, inline="always")
+def colour_slabs(slab, colour):
+    """How many slabs have colour 0 (even) or 1 (odd). A pair pass runs::
+
+        for colour in range(2):
+            for k in prange(colour_slabs(slab, colour)):
+                lo, hi = slab_range(slab, colour, k)
+                for i in range(lo, hi): ...   # add i's pairs (j > i) to i and j
+
+    Slabs of one colour are two slabs apart, and a pair reaches at most into the next slab,
+    so no two threads write the same particle; the order of the sums is the same for any
+    thread count."""
+    return (slab.shape[0] - colour) // 2
+
+
+@njit(cache=True, inline="always")
+def slab_range(slab, colour, k):
+    """Particle index range [lo, hi) of the k-th slab of ``colour``."""
+    sl = colour + 2 * k
+    return slab[sl], slab[sl + 1]
 
 
 @njit(cache=True, parallel=True)

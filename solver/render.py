@@ -1,7 +1,6 @@
 """A fast numpy rasteriser for 2-D views of a simulation (x along the tank, vertical up):
 particles coloured by speed, planes drawn as lines. 3-D scenes are shown as a side view
 (x-z projection). Used by the CLI's pictures and videos and by the environments' rgb_array."""
-import math
 
 import numpy as np
 
@@ -47,12 +46,35 @@ class Rasterizer:
         img[:] = colour
         return img
 
-    def particles(self, img, x, z, rgb, radius_px=1):
+    def particles(self, img, x, z, rgb, radius_px=1, radius_z_px=None):
+        """Square dots of 2 radius - 1 pixels (``radius_z_px`` vertically, default the same)."""
+        rz = radius_px if radius_z_px is None else radius_z_px
         i, j = self.to_px(x, z)
         for di in range(-radius_px + 1, radius_px):
-            for dj in range(-radius_px + 1, radius_px):
+            for dj in range(-rz + 1, rz):
                 ii, jj = i + di, j + dj
                 ok = (ii >= 0) & (ii < self.width) & (jj >= 0) & (jj < self.height)
+                img[jj[ok], ii[ok]] = rgb[ok]
+
+    def splat(self, img, x, z, size, rgb):
+        """Each particle as the rectangle of its own size (``size`` m across, centred on it),
+        at least a pixel: a lattice of spacing ``size`` is drawn without gaps between rows or
+        columns, at any scale and vertical stretch."""
+        x0 = ((np.asarray(x) - 0.5 * size - self.x0) * self.scale)
+        x1 = ((np.asarray(x) + 0.5 * size - self.x0) * self.scale)
+        # rows: pixel j covers z from z1 - (j + 1)/zscale to z1 - j/zscale (to_px's mapping)
+        ztop = self.height - (np.asarray(z) + 0.5 * size - self.z0) * self.zscale
+        zbot = self.height - (np.asarray(z) - 0.5 * size - self.z0) * self.zscale
+        i0 = np.floor(x0).astype(int)
+        i1 = np.maximum(np.ceil(x1).astype(int), i0 + 1)
+        j0 = np.floor(ztop).astype(int) - 1
+        j1 = np.maximum(np.ceil(zbot).astype(int) - 1, j0 + 1)
+        wi = int(np.max(i1 - i0)) if len(i0) else 0
+        wj = int(np.max(j1 - j0)) if len(j0) else 0
+        for di in range(wi):
+            for dj in range(wj):
+                ii, jj = i0 + di, j0 + dj
+                ok = (ii < i1) & (jj < j1) & (ii >= 0) & (ii < self.width) & (jj >= 0) & (jj < self.height)
                 img[jj[ok], ii[ok]] = rgb[ok]
 
     def line(self, img, xa, za, xb, zb, colour=(40, 40, 40), thick=2):
@@ -71,13 +93,10 @@ def render_simulation(sim, width=640, speed_scale=None, rast=None):
     if rast is None:
         rast = Rasterizer(sc.tank_lo[0], sc.tank_hi[0], sc.tank_lo[-1], sc.tank_hi[-1], width)
     img = rast.blank()
-    x = sim._x
-    sp = np.sqrt((sim._v ** 2).sum(axis=1))
+    pt = sim.particles
+    sp = np.sqrt((pt.v ** 2).sum(axis=1))
     vs = sc.v_ref * 0.5 if speed_scale is None else speed_scale
-    r_px = max(1, int(math.ceil(0.5 * sc.dx * rast.scale)))
-    if rast.zscale > rast.scale * 1.5:
-        r_px = max(r_px, int(math.ceil(0.5 * sc.dx * rast.zscale)))
-    rast.particles(img, x[:, 0], x[:, dim - 1], colour_ramp(sp / vs), radius_px=r_px)
+    rast.splat(img, pt.x[:, 0], pt.x[:, dim - 1], sc.dx, colour_ramp(sp / vs))
     draw_planes(sim, rast, img)
     return img
 
@@ -86,9 +105,8 @@ def draw_planes(sim, rast, img):
     dim = sim.dim
     sc = sim.scene
     z_top = sc.tank_hi[-1]
-    for k in range(sim._planes.shape[0]):
-        P = sim._planes[k, 0:dim]
-        n = sim._planes[k, 3:3 + dim]
+    for wall in sim.planes:
+        P, n = wall.point, wall.normal
         if abs(n[0]) < 1e-9 and dim == 3:
             continue      # side walls of a 3-D tank are not drawn in a side view
         # direction along the plane in the x-z view

@@ -9,16 +9,20 @@ validation literature (Martin & Moyce 1952 for the dam break).
 import math
 from dataclasses import dataclass
 
-from .motion import ROTATE, TRANSLATE, Commanded, Prescribed, Sine, Static
-from .scene import Absorber, FluidBlock, Physics, Plane, Scene, _check_range
-from .theory import G, biesel_ratio, wavelength
+from . import wavemakers
+from .checks import check_choice, check_dim, check_range
+from .motion import TRANSLATE, Commanded, Prescribed, Sine, Static
+from .scene import Absorber, FluidBlock, Plane, Scene, physics_from
+from .schemes import scheme_from
+from .theory import G, wavelength
 
 MARTIN_MOYCE_A = 0.05715   # m: the 2.25 in column base of Martin & Moyce (1952)
+# a flume's absorbing zone: peak damping rate over the wave's angular frequency (too strong
+# a zone reflects like a wall; 2 omega damps a wave within the zone while the quadratic ramp
+# keeps the reflection at its start small; 5 omega reflected ~10 %)
+ABSORBER_SIGMA_OVER_OMEGA = 2.0
 
-
-def _dim(dim):
-    if dim not in (2, 3) or isinstance(dim, bool):
-        raise ValueError(f"dim must be 2 or 3, got {dim!r}")
+_dim = check_dim
 
 
 def _box_planes(dim, length, width, back=None, back_name="back wall"):
@@ -40,35 +44,27 @@ def _box_planes(dim, length, width, back=None, back_name="back wall"):
 def _dx_default(dx, ref, n):
     if dx is None:
         return ref / n
-    _check_range("dx", dx, 0, lo_open=True)
+    check_range("dx", dx, 0, lo_open=True)
     return float(dx)
 
 
-def _physics(physics, **defaults):
-    """Scene-specific Physics defaults, overridden by a user's Physics or dict."""
-    if physics is None:
-        return Physics(**defaults)
-    if isinstance(physics, Physics):
-        return physics
-    if isinstance(physics, dict):
-        return Physics(**{**defaults, **physics})
-    raise ValueError(f"physics must be a Physics, a dict or None, got {type(physics).__name__}")
+def _box(dim, length, width, height):
+    """(length, height) in 2-D, (length, width, height) in 3-D."""
+    return (length, height) if dim == 2 else (length, width, height)
 
 
-def hydrostatic_tank(dim=2, dx=None, depth=0.3, length=0.6, width=0.2, physics=None):
-    """Still water of ``depth`` m in a closed tank ``length`` m long (physics.md section 1).
+def hydrostatic_tank(dim=2, dx=None, depth=0.3, length=0.6, width=0.2, physics=None, scheme=None):
+    """Still water of ``depth`` m in a closed tank ``length`` m long (docs/physics.md, "Hydrostatics").
     Default dx = depth/30."""
     _dim(dim)
-    _check_range("depth", depth, 0, lo_open=True)
-    _check_range("length", length, 0, lo_open=True)
-    _check_range("width", width, 0, lo_open=True)
+    check_range("depth", depth, 0, lo_open=True)
+    check_range("length", length, 0, lo_open=True)
+    check_range("width", width, 0, lo_open=True)
     dx = _dx_default(dx, depth, 30)
     height = 1.5 * depth
-    hi = (length, height) if dim == 2 else (length, width, height)
-    flo = (0.0,) * dim
-    fhi = (length, depth) if dim == 2 else (length, width, depth)
-    return Scene("hydrostatic_tank", dim, dx, (0.0,) * dim, hi, (FluidBlock(flo, fhi),),
-                 _box_planes(dim, length, width), _physics(physics, alpha=0.05, delta=0.1),
+    return Scene("hydrostatic_tank", dim, dx, (0.0,) * dim, _box(dim, length, width, height),
+                 (FluidBlock((0.0,) * dim, _box(dim, length, width, depth)),),
+                 _box_planes(dim, length, width), physics_from(physics), scheme_from(scheme, alpha=0.05, delta=0.1),
                  depth=depth, v_ref=math.sqrt(G * depth),
                  meta=dict(depth=depth, length=length, width=width))
 
@@ -85,30 +81,29 @@ class CosineSurface:
 
 
 def standing_wave(dim=2, dx=None, depth=0.5, length=1.0, amplitude=0.02, mode=1, width=0.2,
-                  physics=None):
+                  physics=None, scheme=None):
     """Sloshing mode ``mode`` in a closed tank: surface eta = a cos(n pi x / L) at rest at t = 0
-    (physics.md section 3). Default dx = depth/20; amplitude a in m."""
+    (docs/physics.md, "Sloshing"). Default dx = depth/20; amplitude a in m."""
     _dim(dim)
-    _check_range("depth", depth, 0, lo_open=True)
-    _check_range("length", length, 0, lo_open=True)
-    _check_range("width", width, 0, lo_open=True)
+    check_range("depth", depth, 0, lo_open=True)
+    check_range("length", length, 0, lo_open=True)
+    check_range("width", width, 0, lo_open=True)
     if not (isinstance(mode, int) and mode >= 1):
         raise ValueError(f"mode must be an integer >= 1, got {mode!r}")
-    _check_range("amplitude", amplitude, 0, 0.2 * depth, lo_open=True)
+    check_range("amplitude", amplitude, 0, 0.2 * depth, lo_open=True)
     dx = _dx_default(dx, depth, 20)
     k = mode * math.pi / length
     height = 1.5 * depth
-    hi = (length, height) if dim == 2 else (length, width, height)
-    fhi = (length, depth) if dim == 2 else (length, width, depth)
-    return Scene("standing_wave", dim, dx, (0.0,) * dim, hi,
-                 (FluidBlock((0.0,) * dim, fhi, surface=CosineSurface(amplitude, k)),),
-                 _box_planes(dim, length, width), _physics(physics, alpha=0.02, delta=0.1),
+    return Scene("standing_wave", dim, dx, (0.0,) * dim, _box(dim, length, width, height),
+                 (FluidBlock((0.0,) * dim, _box(dim, length, width, depth),
+                             surface=CosineSurface(amplitude, k)),),
+                 _box_planes(dim, length, width), physics_from(physics), scheme_from(scheme, alpha=0.02, delta=0.1),
                  depth=depth, v_ref=math.sqrt(G * depth), probes=(0.0, length),
                  meta=dict(depth=depth, length=length, amplitude=amplitude, mode=mode, k=k))
 
 
 def dam_break(dim=2, dx=None, column_width=None, column_height=None, tank_length=None,
-              tank_height=None, width=None, column_depth=None, physics=None):
+              tank_height=None, width=None, column_depth=None, physics=None, scheme=None):
     """A column of water released at t = 0 against the back wall (the paper's first scene).
 
     2-D default: Martin & Moyce's (1952) n^2 = 2 column, a = 0.05715 m, 2a high, tank 16 a long
@@ -135,7 +130,7 @@ def dam_break(dim=2, dx=None, column_width=None, column_height=None, tank_length
         W = 0.6 if width is None else width
     for name, val in (("column_width", a), ("column_height", b), ("tank_length", L),
                       ("tank_height", Ht), ("width", W)):
-        _check_range(name, val, 0, lo_open=True)
+        check_range(name, val, 0, lo_open=True)
     if a >= L:
         raise ValueError(f"column_width must be smaller than tank_length={L}, got {a}")
     if b > Ht:
@@ -146,18 +141,18 @@ def dam_break(dim=2, dx=None, column_width=None, column_height=None, tank_length
         hi = (L, Ht)
     else:
         aw = min(a, W) if column_depth is None else column_depth
-        _check_range("column_depth", aw, 0, W, lo_open=True)
+        check_range("column_depth", aw, 0, W, lo_open=True)
         dx = _dx_default(dx, (a * aw * b / 10000.0) ** (1 / 3), 1)
         fluid = (FluidBlock((0.0, 0.0, 0.0), (a, aw, b)),)
         hi = (L, W, Ht)
     return Scene("dam_break", dim, dx, (0.0,) * dim, hi, fluid, _box_planes(dim, L, W),
-                 _physics(physics, alpha=0.05, delta=0.1), depth=None,
+                 physics_from(physics), scheme_from(scheme, alpha=0.05, delta=0.1), depth=None,
                  v_ref=math.sqrt(2 * G * b),
                  meta=dict(column_width=a, column_height=b, tank_length=L, tank_height=Ht))
 
 
 def double_dam_break(dim=2, dx=None, column_width=None, column_height=None, tank_length=None,
-                     tank_height=None, width=None, physics=None):
+                     tank_height=None, width=None, physics=None, scheme=None):
     """Two columns in opposite corners of a rectangular container, colliding in the middle
     (the paper's second scene). 3-D default: 1.0 x 0.5 m container, two 0.2 x 0.2 x 0.4 m
     columns (32 litres), 10,000 particles; 2-D: 1.0 m long, two 0.2 x 0.4 m columns."""
@@ -169,7 +164,7 @@ def double_dam_break(dim=2, dx=None, column_width=None, column_height=None, tank
     W = (0.5 if width is None else width) if dim == 3 else 1.0
     for name, val in (("column_width", a), ("column_height", b), ("tank_length", L),
                       ("tank_height", Ht), ("width", W)):
-        _check_range(name, val, 0, lo_open=True)
+        check_range(name, val, 0, lo_open=True)
     if 2 * a >= L:
         raise ValueError(f"column_width must be below tank_length/2={L / 2}, got {a}")
     if b > Ht:
@@ -185,33 +180,37 @@ def double_dam_break(dim=2, dx=None, column_width=None, column_height=None, tank
                  FluidBlock((L - a, W - aw, 0.0), (L, W, b)))
         hi = (L, W, Ht)
     return Scene("double_dam_break", dim, dx, (0.0,) * dim, hi, fluid, _box_planes(dim, L, W),
-                 _physics(physics, alpha=0.05, delta=0.1), v_ref=math.sqrt(2 * G * b),
+                 physics_from(physics), scheme_from(scheme, alpha=0.05, delta=0.1), v_ref=math.sqrt(2 * G * b),
                  meta=dict(column_width=a, column_height=b, tank_length=L, tank_height=Ht))
 
 
 def wave_machine(dim=2, dx=None, depth=None, length=None, paddle="piston", period=None,
                  stroke=None, absorber=True, absorber_length=None, width=None,
                  motion="sine", max_speed=None, max_accel=None, probes=None, ramp=None,
-                 tank_height=None, absorber_sigma=None, physics=None):
-    """A wave flume: a paddle at x = 0 (a piston translating along x, or a flap hinged on the
-    floor), a far wall at x = length, and optionally an absorbing zone in front of the far wall.
+                 tank_height=None, absorber_sigma=None, far_paddle=None, physics=None,
+                 scheme=None):
+    """A wave flume: a wavemaker at x = 0 facing +x, a far wall at x = length, and optionally
+    an absorbing zone in front of the far wall.
 
-    paddle: "piston" or "flap". motion: "sine" (period s, stroke m peak to peak at the still-water
-    level, ramped up over ``ramp`` s, default one period) or "commanded" (the wall follows
-    velocity commands, ``Simulation.command_wall``, within +-stroke/2, ``max_speed`` and
-    ``max_accel``; what the environments use). absorber_length: default one wavelength (capped
-    at half the flume); absorber_sigma: its peak damping rate (1/s), default 2 omega (5 omega reflected ~10 %).
-    probes: x positions (m), default 2, 3 and 4 depths from the paddle.
+    paddle: a wavemaker type of ``solver.wavemakers`` ("piston": the wall translates along x;
+    "flap": it is hinged on the floor). motion: "sine" (period s, stroke m peak to peak at
+    the still-water level, ramped up over ``ramp`` s, default one period) or "commanded" (the
+    wall follows velocity commands, ``Simulation.command_wall``, within +-stroke/2,
+    ``max_speed`` and ``max_accel``, in the motion's units -- m/s or rad/s; what the
+    environments use). absorber_length: default one wavelength (capped at half the flume);
+    absorber_sigma: its peak damping rate (1/s), default 2 omega. probes: x positions (m),
+    default 2, 3 and 4 depths from the paddle. far_paddle: ``(stroke, period, start)`` puts a
+    sine piston (stroke m, period s, at rest until ``start`` s) in place of the far wall,
+    sending waves toward x = 0 (requires ``absorber=False``).
 
     2-D default: depth 0.3 m, length 4 m, T = 1 s (kd = 1.37), S = 0.02 m (H = 0.026 m by Biesel),
     dx = depth/20. 3-D default: the paper's wave machine -- 0.8 x 0.3 m tank with 0.15 m of
     water (36 litres), 10,000 particles, T = 0.8 s, S = 0.03 m.
     """
     _dim(dim)
-    if paddle not in ("piston", "flap"):
-        raise ValueError(f"paddle must be 'piston' or 'flap', got {paddle!r}")
-    if motion not in ("sine", "commanded"):
-        raise ValueError(f"motion must be 'sine' or 'commanded', got {motion!r}")
+    wm = wavemakers.get(paddle)
+    check_choice("motion", motion, ("sine", "commanded"))
+    phys = physics_from(physics)
     if dim == 2:
         d = 0.3 if depth is None else depth
         L = 4.0 if length is None else length
@@ -225,76 +224,80 @@ def wave_machine(dim=2, dx=None, depth=None, length=None, paddle="piston", perio
         S = 0.03 if stroke is None else stroke
         W = 0.3 if width is None else width
     for name, val in (("depth", d), ("length", L), ("period", T), ("stroke", S), ("width", W)):
-        _check_range(name, val, 0, lo_open=True)
+        check_range(name, val, 0, lo_open=True)
     if S > 0.25 * L:
         raise ValueError(f"stroke must be at most a quarter of the flume length ({0.25 * L} m), got {S}")
     if S > d:
         raise ValueError(f"stroke must be at most the depth ({d} m), got {S}")
     Ht = 2.0 * d if tank_height is None else tank_height
-    _check_range("tank_height", Ht, d, lo_open=True)
+    check_range("tank_height", Ht, d, lo_open=True)
     if dx is None:
         dx = d / 20 if dim == 2 else (L * W * d / 10000.0) ** (1 / 3)
-    _check_range("dx", dx, 0, d / 4, lo_open=True)
-    lam = wavelength(T, d)
+    check_range("dx", dx, 0, d / 4, lo_open=True)
+    lam = wavelength(T, d, phys.g)
     if absorber:
         La = min(lam, 0.5 * L) if absorber_length is None else absorber_length
-        _check_range("absorber_length", La, 0, 0.75 * L, lo_open=True)
-        # too strong a zone reflects like a wall: sigma_max ~ 2 omega damps a wave within the
-        # zone while the quadratic ramp keeps the reflection at its start small
-        sig = 2.0 * 2 * math.pi / T if absorber_sigma is None else absorber_sigma
-        _check_range("absorber_sigma", sig, 0)
+        check_range("absorber_length", La, 0, 0.75 * L, lo_open=True)
+        sig = ABSORBER_SIGMA_OVER_OMEGA * 2 * math.pi / T if absorber_sigma is None else absorber_sigma
+        check_range("absorber_sigma", sig, 0)
         ab = Absorber(L - La, L, sigma_max=sig)
     else:
         La, ab = 0.0, None
     probes = (2 * d, 3 * d, 4 * d) if probes is None else tuple(float(p) for p in probes)
     for p in probes:
-        _check_range("probe x", p, 0, L)
-    # paddle motion
-    half = 0.5 * S
-    if paddle == "piston":
-        kind = TRANSLATE
-        amp = half
-        reach = half
-    else:
-        kind = ROTATE
-        amp = math.atan(half / d)
-        reach = Ht * math.tan(amp)
+        check_range("probe x", p, 0, L)
+    amp = wm.amplitude(S, d)
+    reach = wm.reach(amp, Ht)
     if motion == "sine":
         if max_speed is not None or max_accel is not None:
             raise ValueError("max_speed and max_accel limit a commanded wall; with motion='sine' "
                              "the wall follows the sine exactly (pass motion='commanded')")
-        mot = Sine(amp, T, kind=kind, ramp=ramp)
+        mot = Sine(amp, T, kind=wm.kind, ramp=ramp)
     else:
         omega = 2 * math.pi / T
         vmax = (omega * amp * 2.0) if max_speed is None else max_speed
         amax = (omega * omega * amp * 4.0) if max_accel is None else max_accel
-        _check_range("max_speed", vmax, 0, lo_open=True)
-        _check_range("max_accel", amax, 0, lo_open=True)
-        mot = Commanded(amp, vmax, amax, kind=kind)
+        check_range("max_speed", vmax, 0, lo_open=True)
+        check_range("max_accel", amax, 0, lo_open=True)
+        mot = Commanded(amp, vmax, amax, kind=wm.kind)
     ex = tuple(1.0 if k == 0 else 0.0 for k in range(dim))
-    paddle_plane = Plane((0.0,) * dim, ex, mot, "paddle")
-    planes = _box_planes(dim, L, W, back=paddle_plane)
+    planes = list(_box_planes(dim, L, W, back=Plane((0.0,) * dim, ex, mot, "paddle")))
+    L_box = L
+    if far_paddle is not None:
+        if absorber:
+            raise ValueError("far_paddle replaces the far wall: pass absorber=False")
+        try:
+            f_stroke, f_period, f_start = (float(c) for c in far_paddle)
+        except (TypeError, ValueError):
+            raise ValueError(f"far_paddle must be (stroke m, period s, start s), got "
+                             f"{far_paddle!r}") from None
+        check_range("far_paddle stroke", f_stroke, 0, 0.5 * d, lo_open=True)
+        check_range("far_paddle period", f_period, 0.1, 60)
+        check_range("far_paddle start", f_start, 0)
+        far = Sine(0.5 * f_stroke, f_period, start=f_start)
+        planes = [Plane(pl.point, pl.normal, far, "far paddle") if pl.name == "far wall" else pl
+                  for pl in planes]
+        L_box = L + 0.5 * f_stroke + dx
     lo = (-reach - dx,) + (0.0,) * (dim - 1)
-    hi = (L, Ht) if dim == 2 else (L, W, Ht)
-    fhi = (L, d) if dim == 2 else (L, W, d)
     kd = 2 * math.pi / lam * d
-    return Scene(f"wave_machine_{paddle}", dim, dx, lo, hi, (FluidBlock((0.0,) * dim, fhi),),
-                 planes, _physics(physics, alpha=0.02, delta=0.1), absorber=ab, depth=d,
-                 v_ref=math.sqrt(G * d), probes=probes,
+    return Scene(f"wave_machine_{paddle}", dim, dx, lo, _box(dim, L_box, W, Ht),
+                 (FluidBlock((0.0,) * dim, _box(dim, L, W, d)),), tuple(planes), phys,
+                 scheme_from(scheme, alpha=0.02, delta=0.1), absorber=ab, depth=d,
+                 v_ref=math.sqrt(phys.g * d), probes=probes,
                  meta=dict(depth=d, length=L, paddle=paddle, period=T, stroke=S, width=W,
                            wavelength=lam, kd=kd, absorber_length=La, motion=motion,
-                           biesel_height=biesel_ratio(paddle, T, d) * S))
+                           biesel_height=wm.transfer(kd) * S, far_paddle=far_paddle))
 
 
 def moving_wall(dim=2, dx=None, depth=0.2, length=1.0, speed=0.1, ramp=0.05, width=0.2,
-                physics=None):
+                physics=None, scheme=None):
     """Validation scene for momentum transfer: a piston at x = 0 that accelerates (half-cosine
     ramp over ``ramp`` s) to a constant ``speed`` (m/s) into still water."""
     _dim(dim)
     for name, val in (("depth", depth), ("length", length), ("width", width)):
-        _check_range(name, val, 0, lo_open=True)
-    _check_range("speed", speed, 0, 0.5 * math.sqrt(G * depth), lo_open=True)
-    _check_range("ramp", ramp, 0)
+        check_range(name, val, 0, lo_open=True)
+    check_range("speed", speed, 0, 0.5 * math.sqrt(G * depth), lo_open=True)
+    check_range("ramp", ramp, 0)
     dx = _dx_default(dx, depth, 20)
 
     mot = Prescribed(_RampOffset(speed, ramp), TRANSLATE, velocity=_RampVelocity(speed, ramp),
@@ -302,10 +305,8 @@ def moving_wall(dim=2, dx=None, depth=0.2, length=1.0, speed=0.1, ramp=0.05, wid
     ex = tuple(1.0 if k == 0 else 0.0 for k in range(dim))
     planes = _box_planes(dim, length, width, back=Plane((0.0,) * dim, ex, mot, "piston"))
     Ht = 2 * depth
-    hi = (length, Ht) if dim == 2 else (length, width, Ht)
-    fhi = (length, depth) if dim == 2 else (length, width, depth)
-    return Scene("moving_wall", dim, dx, (-dx,) + (0.0,) * (dim - 1), hi,
-                 (FluidBlock((0.0,) * dim, fhi),), planes, _physics(physics, alpha=0.02, delta=0.1),
+    return Scene("moving_wall", dim, dx, (-dx,) + (0.0,) * (dim - 1), _box(dim, length, width, Ht),
+                 (FluidBlock((0.0,) * dim, _box(dim, length, width, depth)),), planes, physics_from(physics), scheme_from(scheme, alpha=0.02, delta=0.1),
                  depth=depth, v_ref=math.sqrt(G * depth),
                  meta=dict(depth=depth, length=length, speed=speed, ramp=ramp))
 

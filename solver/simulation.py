@@ -1,33 +1,38 @@
-"""``Simulation``: owns the state arrays of one scene and composes a step from the pieces
-the scene asks for (neighbours -> density -> pressure -> forces (+ walls) -> leapfrog ->
-collisions -> absorber).
+"""``Simulation``: runs one ``Scene``. It owns what every SPH scheme shares -- the particles
+(positions, velocities, density, pressure, ids), the neighbour lists, the walls and their
+motions, the absorbing zone, snapshots and the diagnostics -- and delegates the step itself to
+the scene's scheme (``solver.schemes``).
 
-State is struct-of-arrays in float64, reordered by cell every step for memory locality; ``pid``
-maps the current order back to the particle ids a user sees, so ``state`` and every diagnostic
-are in the original (creation) order.
+State is struct-of-arrays in float64, reordered by cell whenever the neighbour lists are
+rebuilt, for memory locality; ``pid`` maps the storage order back to the particle ids a user
+sees, so ``state``, ``set_velocity`` and every diagnostic work in creation order.
 """
 import math
 import pickle
 import time as _time
+from collections import namedtuple
 from dataclasses import dataclass
 
 import numpy as np
 
 from . import diagnostics
-from .eos import EOS, SPRAY_DEFICIT, density_from_pressure, tension_floor
-from .integrator import (N_STATS, S_ABSORBED, S_AMAX, S_BAD, S_IMPULSE_WORK, S_NHIT, S_VMAX,
-                         S_WALL_POWER, density_force_kick, evaluate, kick_drift, sort_state,
-                         time_step)
-from .kernels import KERNELS, kernel_constants
-from .motion import ROTATE, Commanded, Motion, Static
-from .neighbors import build_verlet, grid_shape, n_slabs
-from .physics import density_summation
-from .physics import (N_PRM, P_ALPHA, P_C0, P_DELTA, P_G, P_GAMMA, P_H, P_HSMOOTH, P_MASS,
-                      P_NU, P_RHO0, P_WALL_ALPHA, P_DX)
-from .walls import A0, ALPHA, H0, N0, NCOL, OMEGA, P0, V0, wall_tables
+from .eos import SPRAY_DEFICIT
+from .kernels import make_kernel
+from .lattice import lattice_particles
+from .motion import ROTATE, Commanded
+from .neighbors import Neighbours, build_verlet, grid_shape, n_slabs, permute, permute_rows, \
+    slab_starts, sort_by_cell
+from .schemes.base import S_ABSORBED, S_BAD, S_IMPULSE_WORK, S_NHIT, S_VMAX, S_WALL_POWER, Domain
+from .walls import PlaneTable, Walls, wall_tables
 
+SKIN = 0.15            # Verlet-list skin over H: lists are rebuilt when a particle moved skin/2
+LIST_CAPACITY = {2: 24, 3: 80}   # initial half-list columns (j > i only); grown on overflow
+SPLASH_HEADROOM = 0.5  # cell grid above the tank top, as a fraction of its height
+COLLISION_GAP = 0.25   # the safety net keeps particles this many dx from a wall
+TANK_MARGIN = 1e-9     # m: the divergence check's tolerance beyond the collision gap
 
-SKIN = 0.15   # Verlet-list skin over H: lists are rebuilt when a particle moved skin/2
+# read-only views of the particle arrays in storage order (``Simulation.particles``)
+Particles = namedtuple("Particles", "x v rho p pid")
 
 
 class SimulationError(RuntimeError):
@@ -48,39 +53,10 @@ class State:
     p: np.ndarray
 
 
-def lattice_particles(scene):
-    """Positions and hydrostatic pressures of the initial fluid lattice (numpy)."""
-    dx, dim = scene.dx, scene.dim
-    xs, ps, vs = [], [], []
-    rho0, g = scene.physics.rho0, scene.physics.g
-    for b in scene.fluid:
-        axes = [np.arange(lo + 0.5 * dx, hi - 0.25 * dx, dx) for lo, hi in zip(b.lo, b.hi)]
-        if b.surface is not None:
-            top = b.hi[-1] + max(0.0, float(np.max(b.surface(axes[0]))))
-            axes[-1] = np.arange(b.lo[-1] + 0.5 * dx, top, dx)
-        grid = np.meshgrid(*axes, indexing="ij")
-        pts = np.stack([q.ravel() for q in grid], axis=1)
-        top = np.full(len(pts), b.hi[-1])
-        if b.surface is not None:
-            top = b.hi[-1] + b.surface(pts[:, 0])
-            keep = pts[:, -1] < top
-            pts, top = pts[keep], top[keep]
-        # compress the lattice vertically to the hydrostatic density, so each particle's
-        # volume m/rho matches its spacing (else the SPH gradient under-reads by rho0/rho and
-        # the settled floor pressure comes out ~2 % high): z' = z - int_0^z (1 - rho0/rho) dz
-        # with rho0/rho ~ 1 - g (top - z)/c0^2 (first order in g d / c0^2, ~1 %)
-        base = b.lo[-1]
-        zr = pts[:, -1] - base
-        hr = top - base
-        q = g / scene.c0 ** 2
-        pts[:, -1] = base + zr - q * (hr * zr - 0.5 * zr * zr)
-        top = base + hr - 0.5 * q * hr * hr
-        xs.append(pts)
-        ps.append(rho0 * g * np.maximum(top - pts[:, -1], 0.0))
-        vel = np.zeros(dim) if b.velocity is None else np.asarray(b.velocity, float)
-        vs.append(np.tile(vel, (len(pts), 1)))
-    x = np.concatenate(xs)
-    return x, np.concatenate(vs), np.concatenate(ps)
+def _read_only(a):
+    v = a.view()
+    v.flags.writeable = False
+    return v
 
 
 class Simulation:
@@ -93,61 +69,73 @@ class Simulation:
     threads : int, optional
         Numba threads for this process (``numba.set_num_threads``); default: leave as is.
 
-    Attributes: ``time`` (s), ``n_steps``, ``dt`` (the last step, s), ``wall_work`` (J, or J per
-    metre of span in 2-D: work the walls did on the fluid), ``absorbed`` (J removed by the absorber).
+    Attributes
+    ----------
+    time : float
+        Simulated time (s).
+    n_steps : int
+        Steps taken.
+    dt : float
+        The last step (s); ``dt_limit`` names the time-step limit that set it.
+    wall_work : float
+        Work the walls did on the fluid (J; J per metre of span in 2-D).
+    absorbed : float
+        Energy the absorbing zone removed (J).
+    collisions : int
+        Times the collision safety net acted.
+    list_builds : int
+        Neighbour-list builds so far.
+    first_call_seconds : float
+        Seconds of the first force evaluation in the constructor: the compile time, or about
+        0.1 s when Numba's disk cache has the kernels.
+    scheme : solver.schemes.TimeStep
+        The scheme running the step (``scene.scheme.create(self)``).
     """
 
     def __init__(self, scene, threads=None):
         if threads is not None:
-            if not (isinstance(threads, int) and threads >= 1):
+            if not (isinstance(threads, int) and not isinstance(threads, bool) and threads >= 1):
                 raise ValueError(f"threads must be an integer >= 1, got {threads!r}")
             import numba
             numba.set_num_threads(min(threads, numba.config.NUMBA_NUM_THREADS))
         self.scene = scene
         ph = scene.physics
         dim = self.dim = scene.dim
-        x, v, p_hyd = lattice_particles(scene)
+        x, v, p_hyd = lattice_particles(scene, scene.scheme.lattice_compression(scene))
         n = self.n = len(x)
         if n == 0:
             raise ValueError("the scene's fluid blocks produce no particles (dx too large?)")
-        self.c0 = scene.c0
-        self._eos = EOS[ph.eos]
-        self._kernel = KERNELS[ph.kernel]
         self.H = scene.H
         self.h = scene.h
         self.mass = ph.rho0 * scene.dx ** dim
-        self._kc = kernel_constants(self._kernel, dim, self.H)
-        self._tabs = wall_tables(self._kernel, dim, self.H, self._kc, self.h, scene.dx)
-        prm = np.zeros(N_PRM)
-        prm[P_H], prm[P_HSMOOTH], prm[P_MASS] = self.H, self.h, self.mass
-        prm[P_RHO0], prm[P_C0], prm[P_GAMMA] = ph.rho0, self.c0, ph.gamma
-        prm[P_ALPHA], prm[P_NU], prm[P_DELTA], prm[P_G] = ph.alpha, ph.nu, ph.delta, ph.g
-        prm[P_WALL_ALPHA] = max(ph.alpha, 0.02)
-        prm[P_DX] = scene.dx
-        self._prm = prm
-        self._summation = ph.density == "summation"
-        # tension cut-off (eos.tension_floor); none at all with summation, which
-        # underestimates the density at the surface
-        self._p_min = 0.0 if self._summation else tension_floor(scene.physics.rho0, self.c0)
-        # grid over the tank, one support radius of margin, room above for splashes
+        self.s_min = COLLISION_GAP * scene.dx
+        self.kernel = make_kernel(scene.scheme.kernel, dim, self.H)
+        self._plane_table = PlaneTable(scene.planes, dim)
+        self.walls = Walls(self._plane_table.table,
+                           wall_tables(self.kernel.kind, dim, self.H, self.kernel.c, self.h,
+                                       scene.dx), float(scene.dx))
+        ab = scene.absorber
+        self.domain = Domain(np.array([ab.x_start, ab.x_end, ab.sigma_max], float)
+                             if ab is not None else np.zeros(3),
+                             np.array(scene.tank_lo, float), np.array(scene.tank_hi, float),
+                             self.s_min + TANK_MARGIN)
+        # cell grid over the tank, one support radius of margin, room above for splashes
         lo = np.array(scene.tank_lo, float) - self.H
         hi = np.array(scene.tank_hi, float) + self.H
-        hi[-1] += 0.5 * (scene.tank_hi[-1] - scene.tank_lo[-1])
+        hi[-1] += SPLASH_HEADROOM * (scene.tank_hi[-1] - scene.tank_lo[-1])
         self._lo = lo
         self._ncell, self._inv_cell = grid_shape(lo, hi, self.H * (1.0 + SKIN), dim)
         ncells = int(np.prod(self._ncell))
-        # state (struct of arrays)
+        # particle state (struct of arrays, storage order)
         self._x = np.ascontiguousarray(x, dtype=np.float64)
         self._v = np.ascontiguousarray(v, dtype=np.float64)
-        self._rho = density_from_pressure(self._eos, p_hyd, ph.rho0, self.c0, ph.gamma)
-        self._drho = np.zeros(n)
-        self._inv_rho = np.zeros(n)      # scratch the fused passes fill (1/rho, p/rho^2)
-        self._pr2 = np.zeros(n)
-        self._a = np.zeros((n, dim))
+        self._rho = np.zeros(n)
         self._p = np.zeros(n)
         self._pid = np.arange(n, dtype=np.int64)
-        self._wall_power = np.zeros(n)
-        # work buffers
+        # the scheme: its own arrays, passes, limits and step report
+        self.scheme = scene.scheme.create(self)
+        self._rho[:] = self.scheme.initial_density(p_hyd)
+        # neighbour search: cell sort buffers and Verlet lists of radius H + skin
         self._cell_of = np.zeros(n, dtype=np.int64)
         self._cell_start = np.zeros(ncells + 1, dtype=np.int64)
         self._slab = np.zeros(n_slabs(self._ncell) + 1, dtype=np.int64)
@@ -155,25 +143,12 @@ class Simulation:
         self._buf2 = np.zeros((n, dim))
         self._buf1 = np.zeros(n)
         self._ibuf = np.zeros(n, dtype=np.int64)
-        self._stats = np.zeros(N_STATS)
-        # Verlet lists of radius H + skin
         self._skin = SKIN * self.H
         self._x_ref = np.zeros((n, dim))
-        cap = 24 if dim == 2 else 80          # half lists: j > i only
-        self._nbr = np.zeros((n, cap), dtype=np.int32)
+        self._nbr = np.zeros((n, LIST_CAPACITY[dim]), dtype=np.int32)
         self._nnbr = np.zeros(n, dtype=np.int32)
+        self._set_neighbours()
         self.list_builds = 0
-        self._planes = np.zeros((len(scene.planes), NCOL))
-        self._moving = None       # (row, motion, ...) of the walls that move; set on first use
-        self._plane0 = [(np.array(pl.point, float), np.array(pl.normal, float)) for pl in scene.planes]
-        self._s_min = 0.25 * scene.dx
-        if scene.absorber is not None:
-            ab = scene.absorber
-            self._absorber = np.array([ab.x_start, ab.x_end, ab.sigma_max], float)
-        else:
-            self._absorber = np.zeros(3)
-        self._tank_lo = np.array(scene.tank_lo, float)
-        self._tank_hi = np.array(scene.tank_hi, float)
         self.time = 0.0
         self.n_steps = 0
         self.dt = 0.0
@@ -181,119 +156,92 @@ class Simulation:
         self.wall_work = 0.0
         self.absorbed = 0.0
         self.collisions = 0
-        self._wall_speed = max([pl.motion.max_speed() * (scene.tank_hi[-1] if pl.motion.kind == ROTATE else 1.0)
-                                for pl in scene.planes] + [0.0])
+        # the fastest a wall point moves (a flap's top moves at omega times the tank height)
+        self.wall_speed = max([pl.motion.max_speed() * (scene.tank_hi[-1] if pl.motion.kind == ROTATE
+                                                        else 1.0) for pl in scene.planes] + [0.0])
         for pl in scene.planes:
             pl.motion.reset()
-        self._update_planes(0.0)
+        self._plane_table.update(0.0)
         t0 = _time.perf_counter()
-        self._evaluate()
+        self.rebuild_neighbours()
+        self.scheme.evaluate()
         self.first_call_seconds = _time.perf_counter() - t0
+        if not (np.isfinite(self.scheme.stats).all() and np.isfinite(self._rho).all()):
+            raise SimulationError("non-finite initial state", self.time, self.n_steps, -1)
 
-    # ---------------------------------------------------------------- internals
-    def _update_planes(self, t):
-        """Fill the plane table at time t: static walls once, moving ones every step (with
-        scalar math: this runs once per step, where numpy's per-call overhead would be a few
-        per cent of a 5,000-particle step)."""
-        dim = self.dim
-        P = self._planes
-        if self._moving is None:
-            P[:] = 0.0
-            self._moving = []
-            for k, pl in enumerate(self.scene.planes):
-                p0, n0 = self._plane0[k]
-                P[k, P0:P0 + dim] = p0
-                P[k, N0:N0 + dim] = n0
-                if pl.motion.kind == ROTATE:
-                    P[k, H0:H0 + dim] = p0
-                if type(pl.motion) not in (Motion, Static):
-                    self._moving.append((k, pl.motion, pl.motion.kind == ROTATE,
-                                         [float(c) for c in p0], [float(c) for c in n0]))
-        for k, motion, rotate, p0, n0 in self._moving:
-            off, vel, acc = motion.at(t)
-            row = P[k]
-            if rotate:
-                c, s = math.cos(off), math.sin(off)
-                row[N0] = n0[0] * c + n0[dim - 1] * s
-                row[N0 + dim - 1] = -n0[0] * s + n0[dim - 1] * c
-                row[OMEGA] = vel
-                row[ALPHA] = acc
-            else:
-                for d in range(dim):
-                    row[P0 + d] = p0[d] + off * n0[d]
-                    row[V0 + d] = vel * n0[d]
-                    row[A0 + d] = acc * n0[d]
+    # ---------------------------------------------------------------- neighbours
+    def _set_neighbours(self):
+        self.neighbours = Neighbours(self._nbr, self._nnbr, self._slab)
 
-    def _rebuild(self):
-        """Reorder by cell and rebuild the Verlet lists (enlarging them if they overflow)."""
-        sort_state(self._x, self._v, self._rho, self._drho, self._inv_rho, self._a, self._pid, self._lo,
-                   self._inv_cell, self._ncell, self.dim, self._cell_of, self._cell_start,
-                   self._order, self._buf2, self._buf1, self._ibuf, self._slab)
+    def lists_stale(self, displacement):
+        """True when a particle has moved more than half the list skin since the last build."""
+        return 2.0 * displacement > self._skin
+
+    def rebuild_neighbours(self):
+        """Reorder the particles by cell (the shared arrays and the scheme's ``carried``
+        ones) and rebuild the Verlet lists, enlarging them if they overflow."""
+        sort_by_cell(self._x, self._lo, self._inv_cell, self._ncell, self.dim, self._cell_of,
+                     self._cell_start, self._order)
+        slab_starts(self._cell_start, self._ncell, self._slab)
+        order = self._order
+        for a in (self._x, self._v) + tuple(getattr(self.scheme, k) for k in self.scheme.carried
+                                            if getattr(self.scheme, k).ndim == 2):
+            permute_rows(a, order, self._buf2)
+        for a in (self._rho, self._p) + tuple(getattr(self.scheme, k) for k in self.scheme.carried
+                                              if getattr(self.scheme, k).ndim == 1):
+            permute(a, order, self._buf1)
+        permute(self._pid, order, self._ibuf)
         while True:
             need = build_verlet(self._x, self._cell_start, self._lo, self._inv_cell,
                                 self._ncell, self.dim, self.H + self._skin, self._nbr, self._nnbr)
             if need <= self._nbr.shape[1]:
                 break
             self._nbr = np.zeros((self.n, int(need * 1.25) + 1), dtype=np.int32)
+            self._set_neighbours()
         self._x_ref[:] = self._x
         self.list_builds += 1
 
-    def _evaluate(self):
-        self._rebuild()
-        if self._summation:
-            density_summation(self._x, self._nbr, self._nnbr, self._slab, self.dim, self._kernel, self._kc,
-                              self._prm, self._planes, self._tabs, self._rho)
-        evaluate(self._x, self._v, self._rho, self._p, self._nbr, self._nnbr, self._slab, self.dim,
-                 self._kernel, self._kc, self._prm, self._planes, self._tabs, self._eos,
-                 self._p_min, self._a, self._wall_power)
-        sp = np.sqrt((self._v ** 2).sum(axis=1))
-        ac = np.sqrt((self._a ** 2).sum(axis=1))
-        self._stats[S_VMAX] = sp.max()
-        self._stats[S_AMAX] = ac.max()
-        if not (np.isfinite(self._a).all() and np.isfinite(self._rho).all()):
-            raise SimulationError("non-finite initial state", self.time, self.n_steps, -1)
-
+    # ---------------------------------------------------------------- stepping
     def stable_dt(self):
-        """The next time step (s): minimum of the named limits of physics.md section 7."""
-        vmax = max(self._stats[S_VMAX], self._wall_speed)
-        dt, self.dt_limit = time_step(self.h, self.c0, vmax, self._stats[S_AMAX],
-                                      self.scene.physics.nu, self.scene.physics.cfl)
+        """The next time step (s): the smallest of the scheme's named limits (``dt_limit``
+        names it)."""
+        dt, self.dt_limit = self.scheme.stable_dt()
         return dt
 
     def _step(self, dt):
         t_new = self.time + dt
-        self._update_planes(t_new)
-        disp = kick_drift(self._x, self._v, self._a, self._x_ref, dt, self.dim, self._planes,
-                          self._s_min, self.scene.physics.c_R, self.mass, self._stats, self._rho,
-                          self._inv_rho, self._drho)
-        if 2.0 * disp > self._skin:
-            self._rebuild()
-        density_force_kick(self._x, self._v, self._rho, self._drho, self._a, self._p,
-                           self._wall_power, self._nbr, self._nnbr, self._slab, dt, self.dim, self._kernel,
-                           self._kc, self._prm, self._planes, self._tabs, self._eos, self._p_min,
-                           self._summation, self._absorber, self._tank_lo, self._tank_hi,
-                           self._s_min + 1e-9, self._stats, self._inv_rho, self._pr2)
+        self._plane_table.update(t_new)
+        self.scheme.step(dt)
         self.n_steps += 1
-        st = self._stats
+        st = self.scheme.stats
         bad = int(st[S_BAD])
         if bad >= 0:
-            pid = int(self._pid[bad])
-            finite = np.isfinite(self._x[bad]).all() and np.isfinite(self._v[bad]).all()
-            what = "non-finite state" if finite is False or not np.isfinite(self._rho[bad]) \
-                else f"particle outside the tank at {np.round(self._x[bad], 6).tolist()}"
-            raise SimulationError(what, t_new, self.n_steps, pid)
-        if st[S_VMAX] > self.c0:
+            self._raise_diverged(bad, t_new)
+        if st[S_VMAX] > self.scheme.speed_limit:
             i = int(np.argmax((self._v ** 2).sum(axis=1)))
-            raise SimulationError(f"particle speed {st[S_VMAX]:.3g} m/s exceeds the sound speed "
-                                  f"c0={self.c0:.3g} m/s (the weakly compressible model broke "
-                                  f"down)", t_new, self.n_steps, int(self._pid[i]))
+            raise SimulationError(f"particle speed {st[S_VMAX]:.3g} m/s "
+                                  f"{self.scheme.speed_limit_reason}", t_new, self.n_steps,
+                                  int(self._pid[i]))
         self.time = t_new
         self.dt = dt
         self.wall_work += st[S_WALL_POWER] * dt + st[S_IMPULSE_WORK]
         self.absorbed += st[S_ABSORBED]
         self.collisions += int(st[S_NHIT])
 
-    # ---------------------------------------------------------------- public API
+    def _raise_diverged(self, bad, t):
+        """SimulationError for the step's first bad particle (storage index ``bad``). A
+        non-finite value spreads to the neighbours within the step, so the particle named is
+        where it started: a non-finite position first (it drifted with a bad velocity), then
+        a non-finite velocity, then density."""
+        for a in (self._x, self._v, self._rho):
+            ok = np.isfinite(a) if a.ndim == 1 else np.isfinite(a).all(axis=1)
+            if not ok.all():
+                pid = int(self._pid[~ok].min())
+                raise SimulationError("non-finite state", t, self.n_steps, pid)
+        raise SimulationError(f"particle outside the tank at "
+                              f"{np.round(self._x[bad], 6).tolist()}", t, self.n_steps,
+                              int(self._pid[bad]))
+
     def step(self):
         """One adaptive time step; returns its dt (s)."""
         dt = self.stable_dt()
@@ -303,7 +251,8 @@ class Simulation:
     def advance(self, duration):
         """Advance by ``duration`` seconds in adaptive sub-steps that land exactly on
         ``time + duration``. Returns the number of sub-steps taken."""
-        if not (isinstance(duration, (int, float)) and math.isfinite(duration) and duration >= 0):
+        if not (isinstance(duration, (int, float)) and not isinstance(duration, bool)
+                and math.isfinite(duration) and duration >= 0):
             raise ValueError(f"duration must be a finite number >= 0 s, got {duration!r}")
         t_end = self.time + duration
         k = 0
@@ -319,6 +268,7 @@ class Simulation:
         self.time = t_end
         return k
 
+    # ---------------------------------------------------------------- walls
     def command_wall(self, u, duration, plane=None):
         """Set the velocity command of a ``Commanded`` wall (m/s or rad/s), ramped over
         ``duration`` s. ``plane``: index or name; default the only commanded wall."""
@@ -340,21 +290,56 @@ class Simulation:
             raise ValueError(f"plane {plane!r} is not a commanded wall (those are {ks})")
         return plane
 
+    def plane_index(self, name):
+        """Index of the wall called ``name``."""
+        names = [pl.name for pl in self.scene.planes]
+        if name not in names:
+            raise ValueError(f"no wall named {name!r} (the scene has {names})")
+        return names.index(name)
+
     def wall_state(self, plane=0):
-        """(offset, velocity, acceleration) of plane ``plane`` at the current time."""
-        pl = self.scene.planes[plane]
-        if isinstance(pl.motion, Commanded):
-            return pl.motion._x, pl.motion._v, pl.motion._a
-        return pl.motion.at(self.time)
+        """(offset, velocity, acceleration) of plane ``plane`` (index or name) at the current
+        time: m and m/s for a translating wall, rad and rad/s for a rotating one."""
+        k = self.plane_index(plane) if isinstance(plane, str) else plane
+        m = self.scene.planes[k].motion
+        return m.current() if isinstance(m, Commanded) else m.at(self.time)
+
+    @property
+    def planes(self):
+        """The walls at the current time: a tuple of ``PlaneState`` (name, point, normal,
+        velocity, acceleration, hinge, omega, alpha; copies)."""
+        return tuple(self._plane_table.view(k) for k in range(len(self.scene.planes)))
+
+    # ---------------------------------------------------------------- particles
+    @property
+    def particles(self):
+        """Read-only views of x, v, rho, p and pid in *storage* order (reordered by cell as
+        the simulation runs; ``pid[k]`` is the id of stored particle k). Cheap: for
+        diagnostics that do not care about order. ``state`` gives copies in id order."""
+        return Particles(_read_only(self._x), _read_only(self._v), _read_only(self._rho),
+                         _read_only(self._p), _read_only(self._pid))
 
     @property
     def state(self):
-        """A copy of the state in particle-id order (``State``)."""
+        """A copy of the state in particle-id order (``State``); p is the pressure the forces
+        of the last step used."""
         inv = np.empty(self.n, dtype=np.int64)
         inv[self._pid] = np.arange(self.n)
-        x, v, rho = self._x[inv].copy(), self._v[inv].copy(), self._rho[inv].copy()
-        return State(x=x, v=v, rho=rho, p=self._p[inv].copy())   # as the forces saw it
+        return State(x=self._x[inv].copy(), v=self._v[inv].copy(), rho=self._rho[inv].copy(),
+                     p=self._p[inv].copy())
 
+    def set_velocity(self, v):
+        """Set every particle's velocity (m/s): ``v`` of shape (n, dim) in particle-id order
+        (the order of ``state``), finite. The next step starts from it."""
+        v = np.asarray(v, dtype=np.float64)
+        if v.shape != (self.n, self.dim):
+            raise ValueError(f"v must have shape ({self.n}, {self.dim}) (particles, dim), "
+                             f"got {v.shape}")
+        if not np.isfinite(v).all():
+            raise ValueError("v must be finite")
+        self._v[:] = v[self._pid]
+
+    # ---------------------------------------------------------------- diagnostics
     def surface_heights(self, x_edges):
         """Free-surface height above the floor (m) in each x bin (width-averaged in 3-D)."""
         return diagnostics.surface_heights(self, x_edges)
@@ -377,11 +362,25 @@ class Simulation:
         (the bulk of a weakly compressible fluid stays within ~1 %)."""
         return float(np.count_nonzero(self._rho < (1.0 - SPRAY_DEFICIT) * self.scene.physics.rho0)) / self.n
 
+    @property
+    def c0(self):
+        """The scheme's sound speed (m/s), if it has one (WCSPH)."""
+        return getattr(self.scheme, "c0", None)
+
     # ---------------------------------------------------------------- snapshots and I/O
+    _ARRAYS = ("_x", "_v", "_rho", "_p", "_pid", "_x_ref")
+    _LISTS = ("_nbr", "_nnbr", "_cell_start", "_slab")
+    _SCALARS = ("time", "n_steps", "dt", "wall_work", "absorbed", "collisions")
+
+    def _array_keys(self):
+        return self._ARRAYS + ("_planes",) + self.scheme.snapshot_keys()
+
     def snapshot(self):
         """A copy of everything that evolves (arrays, clocks, wall motion state); ``restore``
         puts it back exactly. Cheap: what the environments' reset uses."""
         snap = {k: getattr(self, k).copy() for k in self._ARRAYS + self._LISTS}
+        snap["_planes"] = self.walls.planes.copy()
+        snap.update(self.scheme.snapshot())
         snap.update({k: getattr(self, k) for k in self._SCALARS})
         snap["motions"] = [pl.motion.__dict__.copy() for pl in self.scene.planes]
         return snap
@@ -389,22 +388,21 @@ class Simulation:
     def restore(self, snap):
         for k in self._ARRAYS:
             getattr(self, k)[...] = snap[k]
+        self.walls.planes[...] = snap["_planes"]
+        self.scheme.restore(snap)
         for k in self._LISTS:          # neighbour lists (their capacity may differ)
-            setattr(self, k, snap[k].copy())
+            setattr(self, k, np.array(snap[k], copy=True))
+        self._set_neighbours()
         for k in self._SCALARS:
             setattr(self, k, snap[k])
         for pl, d in zip(self.scene.planes, snap["motions"]):
             pl.motion.__dict__.update(d)
 
-    _ARRAYS = ("_x", "_v", "_rho", "_drho", "_a", "_p", "_pid", "_stats", "_planes", "_x_ref")
-    _LISTS = ("_nbr", "_nnbr", "_cell_start", "_slab")
-    _SCALARS = ("time", "n_steps", "dt", "wall_work", "absorbed", "collisions")
-
     def save(self, path):
         """Write the full state (and the scene, pickled) to ``path`` (.npz); ``load`` restores it
         exactly, so a loaded run continues bit for bit."""
         snap = self.snapshot()
-        arrays = {k: snap.pop(k) for k in self._ARRAYS + self._LISTS}
+        arrays = {k: snap.pop(k) for k in self._array_keys() + self._LISTS}
         blob = pickle.dumps({"scene": self.scene, "snap": snap})
         np.savez(path, blob=np.frombuffer(blob, dtype=np.uint8), **arrays)
 
@@ -415,7 +413,7 @@ class Simulation:
         with np.load(path, allow_pickle=False) as f:
             meta = pickle.loads(f["blob"].tobytes())
             snap = meta["snap"]
-            snap.update({k: f[k] for k in cls._ARRAYS + cls._LISTS})
-        sim = cls(meta["scene"], threads=threads)
+            sim = cls(meta["scene"], threads=threads)
+            snap.update({k: f[k] for k in sim._array_keys() + cls._LISTS})
         sim.restore(snap)
         return sim

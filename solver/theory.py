@@ -1,5 +1,6 @@
-"""Closed-form linear wave theory (physics.md sections 2-4): the references the solver is
-validated against and the environments draw their targets from."""
+"""Closed-form linear wave theory (docs/physics.md, "Linear waves" and "Wavemakers"): the
+references the solver is validated against and the environments draw their targets from.
+``G`` is the default gravity of these formulas; every function takes ``g``."""
 import math
 
 G = 9.81  # m/s^2
@@ -37,23 +38,12 @@ def group_velocity(period, depth, g=G):
     return 0.5 * c * (1 + 2 * kd / math.sinh(2 * kd))
 
 
-def biesel_piston(kd):
-    """H/S of a piston wavemaker (physics.md section 4)."""
-    return 2 * (math.cosh(2 * kd) - 1) / (math.sinh(2 * kd) + 2 * kd)
-
-
-def biesel_flap(kd):
-    """H/S of a flap hinged at the floor, S the stroke at the still-water level."""
-    return 4 * (math.sinh(kd) / kd) * (kd * math.sinh(kd) - math.cosh(kd) + 1) / (math.sinh(2 * kd) + 2 * kd)
-
-
 def biesel_ratio(paddle, period, depth, g=G):
-    kd = wavenumber(period, depth, g) * depth
-    if paddle == "piston":
-        return biesel_piston(kd)
-    if paddle == "flap":
-        return biesel_flap(kd)
-    raise ValueError(f"paddle must be 'piston' or 'flap', got {paddle!r}")
+    """H/S of the wavemaker type ``paddle`` (a name in ``solver.wavemakers.WAVEMAKERS``) at
+    this period and depth (Biesel's linear transfer function)."""
+    from .wavemakers import get
+    wm = get(paddle)
+    return wm.transfer(wavenumber(period, depth, g) * depth)
 
 
 def stroke_for_height(paddle, height, period, depth, g=G):
@@ -63,6 +53,17 @@ def stroke_for_height(paddle, height, period, depth, g=G):
 
 def standing_wave_period(tank_length, depth, mode=1, g=G):
     return period_from_k(mode * math.pi / tank_length, depth, g)
+
+
+def standing_mode_velocity(x, z, mode, amplitude, tank_length, depth, g=G):
+    """Linear sloshing mode ``mode`` of a closed tank with eta = amplitude cos(k x) sin(w t),
+    k = mode pi / L: its velocity (u, w) at (x, z) at t = 0, when the surface is flat and
+    rising (numpy arrays)."""
+    import numpy as np
+    k = mode * math.pi / tank_length
+    w = 2 * math.pi / period_from_k(k, depth, g)
+    A = amplitude * w / (k * math.sinh(k * depth))
+    return (-A * k * np.sin(k * x) * np.cosh(k * z), A * k * np.cos(k * x) * np.sinh(k * z))
 
 
 def breaking_height(period, depth, g=G):

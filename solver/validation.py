@@ -1,4 +1,4 @@
-"""Validation cases against physics.md, as functions that run a scene and return the error
+"""Validation cases against docs/physics.md, as functions that run a scene and return the error
 with its cost. Used by benchmarks/speed_vs_error.py (and usable from tests or a notebook).
 
 Each returns a dict: ``error`` (relative, dimensionless), ``value`` and ``reference`` (what was
@@ -25,11 +25,11 @@ def _cost(sim, t0, n0):
 
 def _start(scene):
     sim = Simulation(scene)
-    sim.advance(sim.h / sim.c0)
+    sim.advance(sim.stable_dt())       # compile (or load) the step kernels
     return sim, time.perf_counter(), sim.n_steps
 
 
-def biesel(paddle="piston", period=1.0, depth=0.3, dx=None, dim=2, physics=None,
+def biesel(paddle="piston", period=1.0, depth=0.3, dx=None, dim=2, physics=None, scheme=None,
            height_over_depth=0.08, probe_depths=3.0, n_periods=7, absorber=True, long_tank=False):
     """Wave height at a probe ``probe_depths`` depths from the paddle against Biesel.
 
@@ -48,7 +48,8 @@ def biesel(paddle="piston", period=1.0, depth=0.3, dx=None, dim=2, physics=None,
     sc = scenes.wave_machine(dim=dim, dx=dx, depth=depth, length=length, paddle=paddle,
                              period=period, stroke=S, absorber=absorber,
                              absorber_length=lam if absorber else None, probes=(xp,),
-                             physics=physics, width=max(6 * dx, 0.05) if dim == 3 else None)
+                             physics=physics, scheme=scheme,
+                             width=max(6 * dx, 0.05) if dim == 3 else None)
     sim, t0, n0 = _start(sc)
     t, eta = [], []
     while sim.time < n_periods * period:
@@ -61,10 +62,12 @@ def biesel(paddle="piston", period=1.0, depth=0.3, dx=None, dim=2, physics=None,
     return {"error": abs(H / Hb - 1), "value": H, "reference": Hb, **_cost(sim, t0, n0)}
 
 
-def standing_wave(depth=0.5, length=1.0, amplitude=0.02, dx=None, dim=2, physics=None):
+def standing_wave(depth=0.5, length=1.0, amplitude=0.02, dx=None, dim=2, physics=None,
+                  scheme=None):
     """Mode-1 sloshing period against the dispersion relation."""
     sc = scenes.standing_wave(dim=dim, dx=dx, depth=depth, length=length, amplitude=amplitude,
-                              physics=physics, width=max(4 * (dx or depth / 20), 0.05))
+                              physics=physics, scheme=scheme,
+                              width=max(4 * (dx or depth / 20), 0.05))
     T = theory.standing_wave_period(length, depth)
     sim, t0, n0 = _start(sc)
     t, eta = [], []
@@ -76,7 +79,7 @@ def standing_wave(depth=0.5, length=1.0, amplitude=0.02, dx=None, dim=2, physics
     return {"error": abs(Tm / T - 1), "value": Tm, "reference": T, **_cost(sim, t0, n0)}
 
 
-def dam_break(dx=None, dim=2, physics=None, shift=0.175):
+def dam_break(dx=None, dim=2, physics=None, scheme=None, shift=0.175):
     """Surge front against Martin & Moyce (1952): RMS of the relative error of Z over the
     table, simulated T shifted by ``shift`` (the gate opening time). Also returns the front
     series ``T`` (t sqrt(2g/a)) and ``Z`` (x/a), and the column's ``a`` and ``b`` (m)."""
@@ -85,9 +88,10 @@ def dam_break(dx=None, dim=2, physics=None, shift=0.175):
     # 2-D, which tests the side walls and the floor-wall edges)
     kw = {} if dim == 2 else {"column_width": a, "column_height": 2 * a, "tank_length": 16 * a,
                               "tank_height": 4 * a, "width": 2 * a, "column_depth": 2 * a}
-    sc = scenes.dam_break(dim=dim, dx=dx if dx is not None else a / 20, physics=physics, **kw)
+    sc = scenes.dam_break(dim=dim, dx=dx if dx is not None else a / 20, physics=physics,
+                          scheme=scheme, **kw)
     Tr, Zr = martin_moyce()
-    ts = math.sqrt(2 * 9.81 / a)
+    ts = math.sqrt(2 * sc.physics.g / a)
     t_end = (Tr.max() + 0.1) / ts
     sim, t0, n0 = _start(sc)
     T, Z = [0.0], [front_position(sim) / a]
@@ -102,10 +106,12 @@ def dam_break(dx=None, dim=2, physics=None, shift=0.175):
             **_cost(sim, t0, n0)}
 
 
-def hydrostatic(depth=0.3, length=0.6, dx=None, dim=2, physics=None, settle=2.0, measure=2.0):
+def hydrostatic(depth=0.3, length=0.6, dx=None, dim=2, physics=None, scheme=None, settle=2.0,
+                measure=2.0):
     """Settled floor pressure (time-averaged linear fit of p(z)) against rho0 g d."""
     sc = scenes.hydrostatic_tank(dim=dim, dx=dx, depth=depth, length=length,
-                                 width=max(4 * (dx or depth / 30), 0.05), physics=physics)
+                                 width=max(4 * (dx or depth / 30), 0.05), physics=physics,
+                                 scheme=scheme)
     sim, t0, n0 = _start(sc)
     sim.advance(settle)
     fits = []
@@ -141,7 +147,7 @@ def stability(sim, duration, chunks=20, command=None):
     e0 = sim.energy()["total"]
     lo = np.array(sim.scene.tank_lo)
     hi = np.array(sim.scene.tank_hi)
-    scale = sim.mass * sim.n * 9.81 * (hi[-1] - lo[-1])
+    scale = sim.mass * sim.n * sim.scene.physics.g * (hi[-1] - lo[-1])
     worst_rho = worst_bulk = worst_gain = vmax = spray = 0.0
     outside = 0
     finite = True
@@ -222,7 +228,8 @@ HARD_CASES = {
     "wall_starts_instantly": (_instant_start, 0.8, 1.0, 0.05, 0.05, None),
     "flap_large_angle": (_flap_large_angle, 3.0, 30.0, 0.15, 0.05, None),
     "steep_waves": (_steep_waves, 4.0, 30.0, 0.2, 0.05, None),
-    "dam_break_far_wall": (lambda: (Simulation(scenes.dam_break(dim=2, dx=0.05715 / 12)), None),
+    "dam_break_far_wall": (lambda: (Simulation(scenes.dam_break(dim=2, dx=scenes.MARTIN_MOYCE_A / 12)),
+                                    None),
                            1.0, 5.0, 0.05, 0.10, None),
     "double_dam_break": (lambda: (Simulation(scenes.double_dam_break(dim=2, dx=0.2 / 10)), None),
                          1.0, 5.0, 0.05, 0.10, None),

@@ -43,16 +43,29 @@ Where two planes meet (a floor corner) their half-spaces overlap in a quadrant t
 twice; this makes the corner slightly stiffer, within one support radius of the corner.
 """
 import math
+from collections import namedtuple
 
 import numpy as np
 from numba import njit
 
 from .kernels import kernel_f, kernel_w
+from .motion import ROTATE, Motion, Static
 
 N_TABLE = 257      # samples of each wall table over s in [0, H]
-# columns of the plane array (vectors padded to 3; in 2-D only components 0..1 are used)
-P0, N0, V0, A0, H0, OMEGA, ALPHA, NCOL = 0, 3, 6, 9, 12, 15, 16, 17
+# columns of the plane table (vectors padded to 3; in 2-D only components 0..1 are used):
+# point, unit normal into the fluid, velocity, acceleration, hinge, angular velocity and
+# angular acceleration (rotation in the x-vertical plane)
+P0, N0, V0, A0, HINGE, OMEGA, ALPHA, NCOL = 0, 3, 6, 9, 12, 15, 16, 17
 LAM, PSI, THETA, GAM, PSIT = 0, 1, 2, 3, 4
+VISC_EPS = 0.01    # the artificial viscosity's 0.01 h^2 in r^2 + 0.01 h^2 (pairs and walls)
+TABLE_QUADRATURE = 2000   # quadrature points along the wall per table sample
+
+# what the Numba passes get: the plane table (updated in place every step), the five wall
+# tables, and the particle spacing (the corner terms' mirror lattice)
+Walls = namedtuple("Walls", "planes tabs dx")
+
+# a read-only view of one wall at the current time (``Simulation.planes``)
+PlaneState = namedtuple("PlaneState", "name point normal velocity acceleration hinge omega alpha")
 
 
 @njit(cache=True)
@@ -87,7 +100,7 @@ def _tables(kernel, dim, H, c, h_smooth, dx, nq):
                 f = kernel_f(kernel, r, H, c)
                 lam += f * rn * dv
                 psi += f * rn * rn * dv
-                theta += f * rn * rn / (r2 + 0.01 * h_smooth * h_smooth) * dv
+                theta += f * rn * rn / (r2 + VISC_EPS * h_smooth * h_smooth) * dv
                 gam += kernel_w(kernel, r, H, c) * dv
                 # one tangential component squared: t^2 in 2-D, t^2 <cos^2> = t^2/2 in 3-D
                 psit += f * t * t * dv * (1.0 if dim == 2 else 0.5)
@@ -100,7 +113,7 @@ def _tables(kernel, dim, H, c, h_smooth, dx, nq):
     return tab
 
 
-def wall_tables(kernel, dim, H, c, h_smooth, dx, nq=2000):
+def wall_tables(kernel, dim, H, c, h_smooth, dx, nq=TABLE_QUADRATURE):
     """The five wall integrals sampled on ``N_TABLE`` distances ``s = 0..H`` (rows LAM..GAM)."""
     return _tables(kernel, dim, H, c, h_smooth, dx, nq)
 
@@ -129,8 +142,8 @@ def wall_velocity(planes, k, x, dim):
     u2 = planes[k, V0 + 2]
     om = planes[k, OMEGA]
     if om != 0.0:
-        rx = x[0] - planes[k, H0]
-        rz = x[zi] - planes[k, H0 + zi]
+        rx = x[0] - planes[k, HINGE]
+        rz = x[zi] - planes[k, HINGE + zi]
         u0 += om * rz
         if zi == 1:
             u1 -= om * rx
@@ -149,8 +162,8 @@ def wall_accel_n(planes, k, x, dim):
     al = planes[k, ALPHA]
     om = planes[k, OMEGA]
     if al != 0.0 or om != 0.0:
-        rx = x[0] - planes[k, H0]
-        rz = x[zi] - planes[k, H0 + zi]
+        rx = x[0] - planes[k, HINGE]
+        rz = x[zi] - planes[k, HINGE + zi]
         ax = al * rz - om * om * rx
         az = -al * rx - om * om * rz
         an += ax * planes[k, N0] + az * planes[k, N0 + zi]
@@ -287,29 +300,165 @@ def corner_terms(planes, near, n_near, x, dim, H, dx, kernel, kc, g, vi0, vi1, v
                 for c in range(b + 1, n_near):
                     ka = near[a]
                     kb = near[b]
-                    kc3 = near[c]
-                    if (abs(_parallel(planes, ka, kb)) > 0.5 or abs(_parallel(planes, ka, kc3)) > 0.5
-                            or abs(_parallel(planes, kb, kc3)) > 0.5):
+                    kp3 = near[c]
+                    if (abs(_parallel(planes, ka, kb)) > 0.5 or abs(_parallel(planes, ka, kp3)) > 0.5
+                            or abs(_parallel(planes, kb, kp3)) > 0.5):
                         continue
                     wa0, wa1, wa2 = wall_velocity(planes, ka, x, dim)
                     wb0, wb1, wb2 = wall_velocity(planes, kb, x, dim)
-                    wc0, wc1, wc2 = wall_velocity(planes, kc3, x, dim)
-                    G0 = an[a] * planes[ka, N0] + an[b] * planes[kb, N0] + an[c] * planes[kc3, N0]
+                    wc0, wc1, wc2 = wall_velocity(planes, kp3, x, dim)
+                    G0 = an[a] * planes[ka, N0] + an[b] * planes[kb, N0] + an[c] * planes[kp3, N0]
                     G1 = (an[a] * planes[ka, N0 + 1] + an[b] * planes[kb, N0 + 1]
-                          + an[c] * planes[kc3, N0 + 1])
+                          + an[c] * planes[kp3, N0 + 1])
                     G2 = (an[a] * planes[ka, N0 + 2] + an[b] * planes[kb, N0 + 2]
-                          + an[c] * planes[kc3, N0 + 2] + g)
+                          + an[c] * planes[kp3, N0 + 2] + g)
                     for ma in range(M):
                         ra = s[a] + (ma + 0.5) * dx
                         for mb in range(M):
                             rb = s[b] + (mb + 0.5) * dx
                             for mc in range(M):
                                 rc = s[c] + (mc + 0.5) * dx
-                                r0 = ra * planes[ka, N0] + rb * planes[kb, N0] + rc * planes[kc3, N0]
+                                r0 = ra * planes[ka, N0] + rb * planes[kb, N0] + rc * planes[kp3, N0]
                                 r1 = (ra * planes[ka, N0 + 1] + rb * planes[kb, N0 + 1]
-                                      + rc * planes[kc3, N0 + 1])
+                                      + rc * planes[kp3, N0 + 1])
                                 r2 = (ra * planes[ka, N0 + 2] + rb * planes[kb, N0 + 2]
-                                      + rc * planes[kc3, N0 + 2])
+                                      + rc * planes[kp3, N0 + 2])
                                 _ghost_sum(1.0, r0, r1, r2, dx ** 3, kernel, H, kc,
                                            vi0, vi1, vi2, wa0 + wb0 + wc0, wa1 + wb1 + wc1,
                                            wa2 + wb2 + wc2, rho_i, p_i, G0, G1, G2, acc)
+
+
+@njit(cache=True, inline="always")
+def _near_planes(planes, x, dim, H):
+    n_near = 0
+    for k in range(planes.shape[0]):
+        if signed_distance(planes, k, x, dim) < H:
+            n_near += 1
+    near = np.empty(n_near, dtype=np.int64)
+    q = 0
+    for k in range(planes.shape[0]):
+        if signed_distance(planes, k, x, dim) < H:
+            near[q] = k
+            q += 1
+    return near
+
+
+@njit(cache=True, inline="always")
+def plane_terms(walls, kern, xi, vi0, vi1, vi2, rho_i, pr2_i, p_i, g, visc, dim):
+    """All wall terms of one particle at ``xi`` (velocity vi, density rho_i, p_i/rho_i^2 =
+    pr2_i, pressure p_i), summed over the planes within the support H, with the corner
+    inclusion-exclusion where two or three planes are near (the module docstring's formulas).
+    ``visc`` = 2 alpha_w c0 h^2 scales the walls' artificial viscosity.
+
+    Returns ``(drho, ax, ay, az, power, gam)``: the continuity term, the acceleration (padded
+    to 3 components), the power per unit mass the walls' pressure terms put in (W/kg), and
+    the missing kernel volume (for density summation). Each pass uses what it needs; inlined,
+    the compiler drops the rest."""
+    planes = walls.planes
+    tabs = walls.tabs
+    H = kern.H
+    zi = dim - 1
+    dr = 0.0
+    ax = 0.0
+    ay = 0.0
+    az = 0.0
+    pw = 0.0
+    gam = 0.0
+    n_near = 0
+    for kp in range(planes.shape[0]):
+        s = signed_distance(planes, kp, xi, dim)
+        if not (s < H):      # (also skips NaN)
+            continue
+        n_near += 1
+        w0, w1, w2 = wall_velocity(planes, kp, xi, dim)
+        n0 = planes[kp, N0]
+        n1 = planes[kp, N0 + 1]
+        n2 = planes[kp, N0 + 2]
+        # 2-D planes carry a zero third normal component, so 3-term dots are exact
+        vn = (vi0 - w0) * n0 + (vi1 - w1) * n1 + (vi2 - w2) * n2
+        lam = table_lookup(tabs, LAM, s, H)
+        dr -= rho_i * lam * vn
+        # G = (a_w.n) n - g: the ghost region's hydrostatic pressure gradient
+        G_n = wall_accel_n(planes, kp, xi, dim) + g * planes[kp, N0 + zi]
+        an = 2.0 * pr2_i * rho_i * lam + G_n * table_lookup(tabs, PSI, s, H)
+        if vn < 0.0:
+            an -= visc * vn * table_lookup(tabs, THETA, s, H)
+        # tangential part of G is that of -g: g e_z - (g n_z) n
+        psit = table_lookup(tabs, PSIT, s, H)
+        gt = g * planes[kp, N0 + zi]
+        ax += (an - psit * gt) * n0
+        ay += (an - psit * gt) * n1
+        az += (an - psit * gt) * n2
+        if dim == 2:
+            ay += psit * g
+        else:
+            az += psit * g
+        pw += an * (n0 * w0 + n1 * w1 + n2 * w2)
+        gam += table_lookup(tabs, GAM, s, H)
+    if n_near >= 2:
+        acc = np.zeros(5)
+        near = _near_planes(planes, xi, dim, H)
+        corner_terms(planes, near, near.shape[0], xi, dim, H, walls.dx, kern.kind, kern.c, g,
+                     vi0, vi1, vi2, rho_i, p_i, acc)
+        dr += acc[0]
+        ax += acc[1]
+        ay += acc[2]
+        az += acc[3]
+        gam += acc[4]
+    return dr, ax, ay, az, pw, gam
+
+
+class PlaneTable:
+    """The plane table of a scene's walls at a time t: static rows filled once, moving rows
+    refilled from their ``Motion`` at every step (with scalar math: this runs once per step,
+    where numpy's per-call overhead would be a few per cent of a 5,000-particle step).
+
+    A translating wall moves along its normal by the motion's offset; a rotating one turns
+    its normal about the hinge (the plane's point) in the x-vertical plane by the motion's
+    angle (positive: the top moves toward +x)."""
+
+    def __init__(self, planes, dim):
+        self.dim = dim
+        self.names = tuple(pl.name for pl in planes)
+        self.table = np.zeros((len(planes), NCOL))
+        self._moving = []
+        for k, pl in enumerate(planes):
+            p0 = [float(c) for c in pl.point]
+            n0 = [float(c) for c in pl.normal]
+            row = self.table[k]
+            row[P0:P0 + dim] = p0
+            row[N0:N0 + dim] = n0
+            if pl.motion.kind == ROTATE:
+                row[HINGE:HINGE + dim] = p0
+            if type(pl.motion) not in (Motion, Static):
+                self._moving.append((k, pl.motion, pl.motion.kind == ROTATE, p0, n0))
+
+    def update(self, t):
+        """Move the walls to time t (s)."""
+        dim = self.dim
+        for k, motion, rotate, p0, n0 in self._moving:
+            off, vel, acc = motion.at(t)
+            fill_row(self.table[k], rotate, p0, n0, off, vel, acc, dim)
+
+    def view(self, k):
+        """``PlaneState`` of wall k (copies, ``dim`` components)."""
+        r, d = self.table[k], self.dim
+        return PlaneState(self.names[k], r[P0:P0 + d].copy(), r[N0:N0 + d].copy(),
+                          r[V0:V0 + d].copy(), r[A0:A0 + d].copy(), r[HINGE:HINGE + d].copy(),
+                          float(r[OMEGA]), float(r[ALPHA]))
+
+
+def fill_row(row, rotate, p0, n0, off, vel, acc, dim):
+    """One plane-table row from its rest point p0 and normal n0 and the motion's (offset,
+    velocity, acceleration): a translation along n0, or a rotation of n0 about p0."""
+    if rotate:
+        c, s = math.cos(off), math.sin(off)
+        row[N0] = n0[0] * c + n0[dim - 1] * s
+        row[N0 + dim - 1] = -n0[0] * s + n0[dim - 1] * c
+        row[OMEGA] = vel
+        row[ALPHA] = acc
+    else:
+        for d in range(dim):
+            row[P0 + d] = p0[d] + off * n0[d]
+            row[V0 + d] = vel * n0[d]
+            row[A0 + d] = acc * n0[d]

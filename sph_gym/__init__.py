@@ -12,18 +12,20 @@ from gymnasium.envs.registration import register, registry
 
 __version__ = "0.1.0"
 
-ENV_IDS = ("sph_gym/WaveMachine-v0", "sph_gym/WaveAbsorb-v0")
+# every environment: id -> entry point (a new task is one module and one line here)
+ENVS = {
+    "sph_gym/WaveMachine-v0": "sph_gym.envs.wave_machine:WaveMachineEnv",
+    "sph_gym/WaveAbsorb-v0": "sph_gym.envs.wave_absorb:WaveAbsorbEnv",
+}
+ENV_IDS = tuple(ENVS)
 
 
 def _register():
-    if "sph_gym/WaveMachine-v0" not in registry:
-        register(id="sph_gym/WaveMachine-v0",
-                 entry_point="sph_gym.envs.wave_machine:WaveMachineEnv")
-    if "sph_gym/WaveAbsorb-v0" not in registry:
-        register(id="sph_gym/WaveAbsorb-v0",
-                 entry_point="sph_gym.envs.wave_absorb:WaveAbsorbEnv")
+    for env_id, entry_point in ENVS.items():
+        if env_id not in registry:
+            register(id=env_id, entry_point=entry_point)
 
 
 _register()
 
-__all__ = ["ENV_IDS", "__version__"]
+__all__ = ["ENVS", "ENV_IDS", "__version__"]

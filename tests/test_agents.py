@@ -174,15 +174,15 @@ def test_zero_init_action_starts_at_the_base(algo):
     default initialisation gives a small random action."""
     import gymnasium as gym
     import numpy as np
-    from stable_baselines3 import PPO, SAC, TD3
 
     import sph_gym  # noqa: F401
+    from agents.registry import algo_class
     from agents.train import zero_action_layer
     from agents.wrappers import ResidualAction
     env = ResidualAction(gym.make("sph_gym/WaveAbsorb-v0", episode_seconds=0.5))
     obs, _ = env.reset(seed=1)
     kw = {} if algo == "ppo" else {"buffer_size": 100}
-    model = {"ppo": PPO, "sac": SAC, "td3": TD3}[algo]("MlpPolicy", env, seed=1, **kw)
+    model = algo_class(algo)("MlpPolicy", env, seed=1, **kw)
     zero_action_layer(model)
     rng = np.random.default_rng(0)
     for o in [obs] + [rng.uniform(-1, 1, obs.shape).astype(np.float32) for _ in range(3)]:

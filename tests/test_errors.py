@@ -21,10 +21,16 @@ from solver.motion import Commanded
     (scenes.wave_machine, {"motion": "random"}, "motion"),
     (scenes.standing_wave, {"amplitude": 1.0}, "amplitude"),
     (scenes.standing_wave, {"mode": 0}, "mode"),
-    (scenes.hydrostatic_tank, {"physics": {"kernel": "gauss"}}, "kernel"),
-    (scenes.hydrostatic_tank, {"physics": {"eos": "ideal"}}, "eos"),
-    (scenes.hydrostatic_tank, {"physics": {"cfl": 0.9}}, "cfl"),
-    (scenes.hydrostatic_tank, {"physics": {"c_R": 1.5}}, "c_R"),
+    (scenes.hydrostatic_tank, {"scheme": {"kernel": "gauss"}}, "kernel"),
+    (scenes.hydrostatic_tank, {"scheme": {"eos": "ideal"}}, "eos"),
+    (scenes.hydrostatic_tank, {"scheme": {"cfl": 0.9}}, "cfl"),
+    (scenes.hydrostatic_tank, {"scheme": {"c_R": 1.5}}, "c_R"),
+    (scenes.hydrostatic_tank, {"scheme": {"density": "guess"}}, "density"),
+    (scenes.hydrostatic_tank, {"scheme": {"name": "isph"}}, "scheme name"),
+    # a setting of the wrong part, or no setting at all, is refused by name, never ignored
+    (scenes.hydrostatic_tank, {"physics": {"alpha": 0.1}}, "alpha"),
+    (scenes.hydrostatic_tank, {"scheme": {"rho0": 1.0}}, "rho0"),
+    (scenes.hydrostatic_tank, {"physics": {"rho0": -1.0}}, "rho0"),
 ])
 def test_bad_parameters(builder, kw, name):
     with pytest.raises(ValueError, match=name):
@@ -47,25 +53,55 @@ def test_bad_advance_and_threads():
         Simulation(scenes.hydrostatic_tank(dx=0.03), threads=0)
 
 
+def _one_step_after_setting_v(sim, pid, value):
+    v = sim.state.v
+    v[pid, 0] = value
+    sim._v[:] = v[sim._pid]       # (set_velocity refuses non-finite values; this test needs one)
+    with pytest.raises(SimulationError) as e:
+        sim.step()
+    return e.value
+
+
 def test_non_finite_raises_simulation_error():
+    """A particle whose velocity went NaN is reported as a non-finite state (not as
+    "outside the tank"), with its id, the step and the time."""
     sim = Simulation(scenes.hydrostatic_tank(dx=0.03))
     sim.advance(0.01)
-    sim._v[7, 0] = np.nan
-    with pytest.raises(SimulationError) as e:
-        sim.advance(0.01)
-    assert e.value.step > 0 and e.value.time > 0
-    assert e.value.particle == int(sim._pid[7]) or e.value.particle >= 0
-    assert "non-finite" in str(e.value)
+    n_steps, t = sim.n_steps, sim.time
+    # within the step the NaN spreads to 7's neighbours through the pair sums; the error
+    # names the particle where it started
+    err = _one_step_after_setting_v(sim, 7, np.nan)
+    assert err.step == n_steps + 1 and err.time > t
+    assert err.particle == 7
+    assert "non-finite state" in str(err) and "outside" not in str(err)
 
 
 def test_particle_outside_raises():
+    """A particle beyond the tank box is reported as outside the tank, with its id (the walls'
+    collisions keep particles in; here the far wall is missing and particle 3 is past it)."""
+    from dataclasses import replace
+    sc = scenes.hydrostatic_tank(dx=0.03)
+    sim = Simulation(replace(sc, planes=tuple(p for p in sc.planes if p.name != "far wall")))
+    x = sim.state.x
+    x[3] = (sc.tank_hi[0] + 0.1, 0.1)
+    sim._x[:] = x[sim._pid]
+    err = _one_step_after_setting_v(sim, 3, 0.5)
+    assert err.particle == 3
+    assert f"particle outside the tank at [{sc.tank_hi[0] + 0.1:.2f}" in str(err)
+
+
+def test_set_velocity_checks_and_sets():
     sim = Simulation(scenes.hydrostatic_tank(dx=0.03))
-    sim._planes_backup = None
-    sim._x[3, 0] = -0.5       # teleported through the back wall
-    sim._v[3, 0] = -100.0
-    with pytest.raises(SimulationError):
-        for _ in range(5):
-            sim.step()
+    v = np.zeros((sim.n, 2))
+    v[5] = (0.1, -0.2)
+    sim.set_velocity(v)
+    np.testing.assert_array_equal(sim.state.v, v)
+    with pytest.raises(ValueError, match="shape"):
+        sim.set_velocity(np.zeros((sim.n, 3)))
+    with pytest.raises(ValueError, match="finite"):
+        sim.set_velocity(np.full((sim.n, 2), np.inf))
+    with pytest.raises(ValueError, match="read-only"):
+        sim.particles.x[0, 0] = 1.0
 
 
 def test_commanded_limits():

@@ -18,7 +18,7 @@ def settled():
 
 
 def top_particle_heights(sim, n_bins=12):
-    x, z = sim._x[:, 0], sim._x[:, -1]
+    x, z = sim.particles.x[:, 0], sim.particles.x[:, -1]
     e = np.linspace(x.min(), x.max() + 1e-9, n_bins + 1)
     k = np.searchsorted(e, x, side="right") - 1
     return np.array([z[k == b].max() for b in range(n_bins)])
@@ -32,7 +32,7 @@ def test_hydrostatic_tank_10s(settled):
     fits = []
     while sim.time < t_end - 1e-9:
         sim.advance(0.25)
-        vmax = max(vmax, float(np.sqrt((sim._v ** 2).sum(axis=1)).max()))
+        vmax = max(vmax, float(np.sqrt((sim.particles.v ** 2).sum(axis=1)).max()))
         st = sim.state
         m = st.x[:, -1] < 0.8 * d
         fits.append(np.polyfit(st.x[m, -1], st.p[m], 1))

@@ -1,9 +1,12 @@
-"""Linear wave theory against the worked examples of physics.md section 4."""
+"""Linear wave theory against the worked examples of docs/physics.md ("Wavemakers")."""
 import math
 
 import pytest
 
-from solver import theory
+from solver import theory, wavemakers
+
+PISTON = wavemakers.get("piston")
+FLAP = wavemakers.get("flap")
 
 
 @pytest.mark.parametrize("T,kd,hs", [(0.8, 1.962, 1.664), (1.0, 1.373, 1.299),
@@ -11,7 +14,7 @@ from solver import theory
 def test_piston_examples(T, kd, hs):
     k = theory.wavenumber(T, 0.3)
     assert k * 0.3 == pytest.approx(kd, abs=1e-3)
-    assert theory.biesel_piston(k * 0.3) == pytest.approx(hs, abs=1e-3)
+    assert PISTON.transfer(k * 0.3) == pytest.approx(hs, abs=1e-3)
 
 
 def test_dispersion_roundtrip_and_limits():
@@ -27,10 +30,10 @@ def test_dispersion_roundtrip_and_limits():
 
 def test_flap_below_piston_and_deep_limits():
     for kd in (0.3, 0.8, 1.4, 3.0):
-        assert theory.biesel_flap(kd) < theory.biesel_piston(kd)
-    assert theory.biesel_piston(20.0) == pytest.approx(2.0, rel=1e-6)
+        assert FLAP.transfer(kd) < PISTON.transfer(kd)
+    assert PISTON.transfer(20.0) == pytest.approx(2.0, rel=1e-6)
     # deep-water flap: H/S -> 2 (1 - 1/kd)
-    assert theory.biesel_flap(20.0) == pytest.approx(2 * (1 - 1 / 20.0), rel=1e-6)
+    assert FLAP.transfer(20.0) == pytest.approx(2 * (1 - 1 / 20.0), rel=1e-6)
 
 
 def test_breaking_limits():

@@ -31,7 +31,7 @@ def test_wall_carries_fluid_and_balances_energy():
     E0 = sim.energy()["total"]
     sim.advance(0.5)
     st = sim.state
-    xw = sim._planes[1, 0]
+    xw = sim.planes[sim.plane_index("piston")].point[0]
     near = st.x[:, 0] < xw + 3 * sim.scene.dx
     assert st.v[near, 0].mean() == pytest.approx(U, rel=0.05)
     dE = sim.energy()["total"] - E0

@@ -6,35 +6,26 @@ Everything the tasks share lives here: configuration and its validation, the wal
 speed and acceleration limits), the observation of the height field, the settled-state cache,
 rendering, and the solver failure path.
 """
-import hashlib
-import json
 import math
 import multiprocessing
-import os
 
 import gymnasium as gym
 import numpy as np
 
-from solver import Simulation, scenes
-from solver.scene import _check_range
+from solver import Simulation, scenes, wavemakers
+from solver.checks import check_choice, check_dim, check_int, check_range
+from solver.theory import G
 
+from .. import cache
 from ..presets import PRESETS
 
-G = 9.81  # m/s^2
-SOLVER_CACHE_VERSION = "7"   # bump when the solver's numerics change (invalidates caches)
-
-
-def default_cache_dir():
-    return os.environ.get("SPH_GYM_CACHE", os.path.join(os.path.expanduser("~"), ".cache", "sph_gym"))
+OBS_ETA_RANGE = (-1.0, 3.0)   # eta/d clip of the observation: a trough to the floor, a splash
 
 
 class FlumeEnv(gym.Env):
     """Base class; see ``WaveMachineEnv`` and ``WaveAbsorbEnv`` for the tasks' spec sheets."""
 
     metadata = {"render_modes": ["rgb_array", "human"], "render_fps": 20}
-
-    # settled states shared by all envs of a process, keyed by configuration hash
-    _settled_memory = {}
 
     def __init__(self, render_mode=None, *, dim=2, dx=None, depth=0.3, length=3.0, width=0.2,
                  paddle="piston", absorber=True, absorber_length=None, control_dt=0.05,
@@ -44,36 +35,31 @@ class FlumeEnv(gym.Env):
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise ValueError(f"render_mode must be one of {self.metadata['render_modes']} or None, "
                              f"got {render_mode!r}")
-        if dim not in (2, 3) or isinstance(dim, bool):
-            raise ValueError(f"dim must be 2 or 3, got {dim!r}")
-        if paddle not in ("piston", "flap"):
-            raise ValueError(f"paddle must be 'piston' or 'flap', got {paddle!r}")
-        if preset not in PRESETS:
-            raise ValueError(f"preset must be one of {sorted(PRESETS)}, got {preset!r}")
-        _check_range("depth", depth, 0.02, 5.0)
-        _check_range("length", length, 2 * depth, 200 * depth)
-        _check_range("width", width, 0, lo_open=True)
-        _check_range("control_dt", control_dt, 0.005, 1.0)
-        _check_range("episode_seconds", episode_seconds, control_dt, 3600.0)
-        if not (isinstance(n_bins, int) and 2 <= n_bins <= 1024):
-            raise ValueError(f"n_bins must be an integer in [2, 1024], got {n_bins!r}")
-        _check_range("max_stroke", max_stroke, 0, 0.25 * length, lo_open=True)
+        check_dim(dim)
+        wm = wavemakers.get(paddle)
+        check_choice("preset", preset, PRESETS)
+        check_range("depth", depth, 0.02, 5.0)
+        check_range("length", length, 2 * depth, 200 * depth)
+        check_range("width", width, 0, lo_open=True)
+        check_range("control_dt", control_dt, 0.005, 1.0)
+        check_range("episode_seconds", episode_seconds, control_dt, 3600.0)
+        check_int("n_bins", n_bins, 2, 1024)
+        check_range("max_stroke", max_stroke, 0, 0.25 * length, lo_open=True)
         if max_stroke > depth:
             raise ValueError(f"max_stroke must be at most the depth ({depth} m), got {max_stroke}")
-        _check_range("max_speed", max_speed, 0, 0.5 * math.sqrt(G * depth), lo_open=True)
-        _check_range("max_accel", max_accel, 0, 2 * G, lo_open=True)
-        _check_range("settle_seconds", settle_seconds, 0, 60)
-        _check_range("reference_period", reference_period, 0.1, 60, lo_open=True)
-        if threads is not None and not (isinstance(threads, int) and threads >= 1):
-            raise ValueError(f"threads must be an integer >= 1 or None, got {threads!r}")
-        if not (isinstance(render_width, int) and 64 <= render_width <= 4096):
-            raise ValueError(f"render_width must be an integer in [64, 4096], got {render_width!r}")
+        check_range("max_speed", max_speed, 0, 0.5 * math.sqrt(G * depth), lo_open=True)
+        check_range("max_accel", max_accel, 0, 2 * G, lo_open=True)
+        check_range("settle_seconds", settle_seconds, 0, 60)
+        check_range("reference_period", reference_period, 0.1, 60, lo_open=True)
+        if threads is not None:
+            check_int("threads", threads, 1)
+        check_int("render_width", render_width, 64, 4096)
         self.render_mode = render_mode
         self._render_width = render_width
         pre = PRESETS[preset]
         if dx is None:
             dx = depth * pre["dx_over_depth"]
-        _check_range("dx", dx, depth / 200, depth / 4)
+        check_range("dx", dx, depth / 200, depth / 4)
         self.depth, self.length, self.paddle, self.dim = float(depth), float(length), paddle, dim
         self.n_bins, self.episode_seconds = n_bins, float(episode_seconds)
         self.max_stroke, self.max_speed, self.max_accel = float(max_stroke), float(max_speed), float(max_accel)
@@ -84,7 +70,7 @@ class FlumeEnv(gym.Env):
         if threads is None and multiprocessing.parent_process() is not None:
             threads = 1
         # a flap's commands are angular: the stroke and speed are given at the still-water level
-        lever = depth if paddle == "flap" else 1.0
+        lever = wm.lever(depth)
         self._lever = lever
         self.config = dict(dim=dim, dx=float(dx), depth=self.depth, length=self.length,
                            width=float(width), paddle=paddle, absorber=bool(absorber),
@@ -97,28 +83,14 @@ class FlumeEnv(gym.Env):
             dim=dim, dx=dx, depth=depth, length=length, width=width if dim == 3 else None,
             paddle=paddle, period=reference_period, stroke=2 * max_stroke, absorber=absorber,
             absorber_length=absorber_length, motion="commanded",
-            max_speed=max_speed / lever, max_accel=max_accel / lever, physics=pre["physics"],
-            probes=())
-        if far_paddle is not None:
-            # a sine piston in place of the far wall, at rest until the settling is over
-            from dataclasses import replace
-
-            from solver.motion import Sine
-            stroke, period = (float(v) for v in far_paddle)
-            _check_range("far_paddle stroke", stroke, 0, 0.5 * depth, lo_open=True)
-            _check_range("far_paddle period", period, 0.1, 60)
-            mot = Sine(0.5 * stroke, period, start=float(settle_seconds))
-            planes = tuple(replace(p, motion=mot, name="far paddle") if p.name == "far wall" else p
-                           for p in self.scene.planes)
-            hi = list(self.scene.tank_hi)
-            hi[0] += 0.5 * stroke + dx
-            self.scene = replace(self.scene, planes=planes, tank_hi=tuple(hi))
+            max_speed=max_speed / lever, max_accel=max_accel / lever, scheme=pre["scheme"],
+            probes=(), far_paddle=None if far_paddle is None else
+            (float(far_paddle[0]), float(far_paddle[1]), float(settle_seconds)))
         self.sim = Simulation(self.scene, threads=threads)
         # seconds of the first force evaluation: compile time, or ~0.1 s from Numba's cache
         self.first_call_seconds = self.sim.first_call_seconds
-        self._cache_dir = default_cache_dir() if cache_dir is None else cache_dir
-        self._t0 = self._settle(float(settle_seconds))
-        self._settled = self.sim.snapshot()
+        self._settled = cache.settle(self.sim, float(settle_seconds), cache_dir)
+        self._t0 = self.sim.time
         self.x_edges = np.linspace(0.0, self.length, n_bins + 1)
         self.x_centres = 0.5 * (self.x_edges[1:] + self.x_edges[:-1])
         # still-water level of the settled tank per bin: the weakly compressible fluid sits a
@@ -128,8 +100,8 @@ class FlumeEnv(gym.Env):
         self._renderer = None
         self.action_space = gym.spaces.Box(-1.0, 1.0, shape=(1,), dtype=np.float32)
         n_task = len(self._task_bounds()[0])
-        lo = np.concatenate([np.full(n_bins, -1.0), [-1.0, -1.0], self._task_bounds()[0]])
-        hi = np.concatenate([np.full(n_bins, 3.0), [1.0, 1.0], self._task_bounds()[1]])
+        lo = np.concatenate([np.full(n_bins, OBS_ETA_RANGE[0]), [-1.0, -1.0], self._task_bounds()[0]])
+        hi = np.concatenate([np.full(n_bins, OBS_ETA_RANGE[1]), [1.0, 1.0], self._task_bounds()[1]])
         assert len(lo) == n_bins + 2 + n_task
         self.observation_space = gym.spaces.Box(lo.astype(np.float32), hi.astype(np.float32),
                                                 dtype=np.float32)
@@ -151,44 +123,6 @@ class FlumeEnv(gym.Env):
     def time(self):
         """Simulated seconds since the episode started."""
         return self.sim.time - self._t0
-
-    # ----------------------------------------------------------------- settled state
-    def _cache_key(self):
-        blob = json.dumps({**self.config, "v": SOLVER_CACHE_VERSION}, sort_keys=True, default=str)
-        return hashlib.sha256(blob.encode()).hexdigest()[:20]
-
-    def _settle(self, seconds):
-        """Bring the still tank to rest once per configuration: from memory, from the disk
-        cache, or by simulating ``seconds`` and storing the result in both."""
-        key = self._cache_key()
-        snap = self._settled_memory.get(key)
-        path = os.path.join(self._cache_dir, f"settled_{key}.npz")
-        if snap is None and os.path.exists(path):
-            try:
-                with np.load(path, allow_pickle=False) as f:
-                    snap = {k: f[k].copy() for k in f.files if k != "meta"}
-                    meta = json.loads(str(f["meta"]))
-                snap.update(meta["scalars"])
-                snap["motions"] = meta["motions"]
-            except (OSError, ValueError, KeyError):
-                snap = None        # a stale or partial cache file: recompute
-        if snap is None:
-            self.sim.advance(seconds)
-            snap = self.sim.snapshot()
-            try:
-                os.makedirs(self._cache_dir, exist_ok=True)
-                arrays = {k: v for k, v in snap.items() if isinstance(v, np.ndarray)}
-                meta = {"scalars": {k: v for k, v in snap.items()
-                                    if not isinstance(v, (np.ndarray, list))},
-                        "motions": snap["motions"]}
-                tmp = path + f".{os.getpid()}.tmp.npz"
-                np.savez(tmp, meta=json.dumps(meta), **arrays)
-                os.replace(tmp, path)
-            except OSError:
-                pass               # a read-only cache directory only costs the settling
-        self._settled_memory[key] = snap
-        self.sim.restore(snap)
-        return self.sim.time
 
     # ----------------------------------------------------------------- gym API
     def reset(self, *, seed=None, options=None):
@@ -228,7 +162,7 @@ class FlumeEnv(gym.Env):
         return x * self._lever, v * self._lever
 
     def _paddle_index(self):
-        return [pl.name for pl in self.scene.planes].index("paddle")
+        return self.sim.plane_index("paddle")
 
     def heights(self):
         """Surface elevation eta (m) in the n_bins bins of x_edges, from the settled level."""

@@ -3,11 +3,15 @@ import math
 
 import numpy as np
 
-from solver.scene import _check_range
+from solver import theory
+from solver.checks import check_choice, check_range
 
-from .flume import G, FlumeEnv
+from .flume import FlumeEnv
 
 DISTURBANCES = ("slosh", "hump", "paddle")
+HUMP_MODES = 8            # sloshing modes the "hump" is decomposed on
+HUMP_CENTRE = (0.3, 0.9)  # range of the hump's centre, fractions of the tank length
+WALL_GAUGE_DX = 2         # the absorber's gauge: this many dx in front of the wall
 
 
 class WaveAbsorbEnv(FlumeEnv):
@@ -69,29 +73,27 @@ class WaveAbsorbEnv(FlumeEnv):
 
     def __init__(self, render_mode=None, *, disturbance="slosh", amplitude_range=(0.03, 0.08),
                  depth=0.3, length=None, incident_height=None, incident_period=None, **kwargs):
-        if disturbance not in DISTURBANCES:
-            raise ValueError(f"disturbance must be one of {DISTURBANCES}, got {disturbance!r}")
+        check_choice("disturbance", disturbance, DISTURBANCES)
         ar = tuple(float(a) for a in amplitude_range)
         if len(ar) != 2 or not (0 < ar[0] <= ar[1] <= 0.15):
             raise ValueError(f"amplitude_range must be (a_min, a_max) with 0 < a_min <= a_max <= 0.15 "
                              f"(fractions of depth), got {amplitude_range!r}")
-        _check_range("depth", depth, 0.02, 5.0)
+        check_range("depth", depth, 0.02, 5.0)
         length = 4.0 * depth if length is None else length
         self.disturbance, self.amplitude_range = disturbance, ar
         far = None
         if disturbance == "paddle":
-            from solver import theory
             Ti = math.sqrt(depth / 0.3) * 1.2 if incident_period is None else incident_period
             Hi = 0.06 * depth if incident_height is None else incident_height
-            _check_range("incident_period", Ti, 0.1, 60)
-            _check_range("incident_height", Hi, 0, 0.5 * theory.breaking_height(Ti, depth), lo_open=True)
+            check_range("incident_period", Ti, 0.1, 60)
+            check_range("incident_height", Hi, 0, 0.5 * theory.breaking_height(Ti, depth), lo_open=True)
             self.incident_height, self.incident_period = float(Hi), float(Ti)
             far = (theory.stroke_for_height("piston", Hi, Ti, depth), Ti)
             length = max(length, 1.5 * theory.wavelength(Ti, depth))
         elif incident_height is not None or incident_period is not None:
             raise ValueError("incident_height and incident_period apply to disturbance='paddle' only")
         super().__init__(render_mode, depth=depth, length=length, absorber=False,
-                         reference_period=2.0 * length / math.sqrt(G * depth), far_paddle=far,
+                         reference_period=2.0 * length / math.sqrt(theory.G * depth), far_paddle=far,
                          **kwargs)
         self.e0 = 1.0
         self._e_s = 0.0
@@ -99,16 +101,15 @@ class WaveAbsorbEnv(FlumeEnv):
     # ----------------------------------------------------------------- disturbance
     def _mode_velocity(self, x, z, n, amp):
         """Linear standing-wave mode n with eta = amp cos(k x) sin(w t): its velocity at t = 0."""
-        L, d = self.length, self.depth
-        k = n * math.pi / L
-        w = math.sqrt(G * k * math.tanh(k * d))
-        A = amp * w / (k * math.sinh(k * d))
-        return -A * k * np.sin(k * x) * np.cosh(k * z), A * k * np.cos(k * x) * np.sinh(k * z)
+        return theory.standing_mode_velocity(x, z, n, amp, self.length, self.depth,
+                                             self.scene.physics.g)
 
     def _reset_task(self, options):
         rng = self.np_random
-        x = self.sim._x[:, 0]
-        z = self.sim._x[:, -1]
+        ph = self.scene.physics
+        x_all = self.sim.state.x
+        x = x_all[:, 0]
+        z = x_all[:, -1]
         d, L = self.depth, self.length
         amp = options.get("amplitude")
         amp = float(rng.uniform(*self.amplitude_range)) * d if amp is None else float(amp)
@@ -118,7 +119,7 @@ class WaveAbsorbEnv(FlumeEnv):
             # still tank; the far paddle starts now. E_0: the incident regular wave filling the
             # tank, rho g H^2 / 8 per unit area (its surface energy is half of that)
             H = self.incident_height
-            self.e0 = 1000.0 * G * H * H / 8.0 * self.length * self.scene.width
+            self.e0 = ph.rho0 * ph.g * H * H / 8.0 * self.length * self.scene.width
             self._disturbance_info = {"incident_height": H, "incident_period": self.incident_period}
             self._e_s = self._surface_energy()
             return
@@ -131,26 +132,27 @@ class WaveAbsorbEnv(FlumeEnv):
             self._disturbance_info = {"mode": n, "amplitude": amp}
         else:
             xc = options.get("centre")
-            xc = float(rng.uniform(0.3, 0.9)) * L if xc is None else float(xc)
+            xc = float(rng.uniform(*HUMP_CENTRE)) * L if xc is None else float(xc)
             xs = np.linspace(0, L, 400)
             hump = amp * np.exp(-((xs - xc) / d) ** 2)
-            for n in range(1, 9):
+            for n in range(1, HUMP_MODES + 1):
                 a_n = 2.0 / L * np.trapezoid(hump * np.cos(n * math.pi * xs / L), xs)
                 du, dw = self._mode_velocity(x, z, n, a_n)
                 u += du
                 w += dw
             self._disturbance_info = {"centre": xc, "amplitude": amp}
-        self.sim._v[:, 0] = u
-        self.sim._v[:, -1] = w
-        if self.dim == 3:
-            self.sim._v[:, 1] = 0.0
+        v = np.zeros((self.sim.n, self.dim))
+        v[:, 0] = u
+        v[:, -1] = w
+        self.sim.set_velocity(v)
         self.e0 = max(0.5 * self.sim.mass * float(np.sum(u * u + w * w)), 1e-12)
         self._e_s = self._surface_energy()
 
     def _surface_energy(self):
         eta = self.heights()
         dxb = self.length / self.n_bins
-        return 0.5 * 1000.0 * G * float(np.sum(eta * eta)) * dxb * self.scene.width
+        ph = self.scene.physics
+        return 0.5 * ph.rho0 * ph.g * float(np.sum(eta * eta)) * dxb * self.scene.width
 
     def _after_step(self):
         self._e_s = self._surface_energy()
@@ -170,4 +172,4 @@ class WaveAbsorbEnv(FlumeEnv):
 
     def wall_elevation(self):
         """Surface elevation (m) next to the wall, where the linear absorber measures it."""
-        return self.elevation(2 * self.sim.scene.dx)
+        return self.elevation(WALL_GAUGE_DX * self.scene.dx)

@@ -4,6 +4,8 @@ import math
 import numpy as np
 
 from solver import theory
+from solver.checks import check_range
+from solver.diagnostics import harmonic_fit
 
 from .flume import FlumeEnv
 
@@ -79,8 +81,7 @@ class WaveMachineEnv(FlumeEnv):
     def __init__(self, render_mode=None, *, height_range=None, period_range=None, probe_depths=3.0,
                  action_penalty=0.01, depth=0.3, paddle="piston", max_stroke=None, max_speed=None,
                  max_accel=None, length=None, **kwargs):
-        from solver.scene import _check_range
-        _check_range("depth", depth, 0.02, 5.0)
+        check_range("depth", depth, 0.02, 5.0)
         scale = math.sqrt(depth / 0.3)
         pr = (0.8 * scale, 1.4 * scale) if period_range is None else tuple(float(p) for p in period_range)
         hr = (0.04 * depth, 0.12 * depth) if height_range is None else tuple(float(h) for h in height_range)
@@ -94,8 +95,8 @@ class WaveMachineEnv(FlumeEnv):
             raise ValueError(f"height_range max {hr[1]} m crosses 0.8x the breaking height "
                              f"({0.8 * h_break:.4g} m: Miche steepness / McCowan depth limit over "
                              f"period_range {pr}); lower it")
-        _check_range("probe_depths", probe_depths, 2.0, 10.0)
-        _check_range("action_penalty", action_penalty, 0.0, 1.0)
+        check_range("probe_depths", probe_depths, 2.0, 10.0)
+        check_range("action_penalty", action_penalty, 0.0, 1.0)
         # the actuator must reach the largest Biesel target with margin
         need_half = max(theory.stroke_for_height(paddle, hr[1], T, depth) for T in Ts) / 2
         need_speed = max(theory.stroke_for_height(paddle, hr[1], T, depth) / 2 * 2 * math.pi / T for T in Ts)
@@ -142,12 +143,8 @@ class WaveMachineEnv(FlumeEnv):
         pts = np.array(self._probe[-n:])
         if len(pts) < 4:
             return 0.0, 0.0
-        t, eta = pts[:, 0], pts[:, 1]
-        w = 2 * math.pi / T
-        A = np.stack([np.ones_like(t), np.cos(w * t), np.sin(w * t)], axis=1)
-        coef, *_ = np.linalg.lstsq(A, eta, rcond=None)
-        res = eta - A @ coef
-        return 2.0 * math.hypot(coef[1], coef[2]), float(np.sqrt(np.mean(res ** 2)))
+        H, res = harmonic_fit(pts[:, 0], pts[:, 1], T)
+        return H, float(np.sqrt(np.mean(res ** 2)))
 
     def _reward(self, a):
         H, e = self.measured_wave()

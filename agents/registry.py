@@ -1,0 +1,38 @@
+"""One place for the learning algorithms and for each environment's scripted baselines.
+
+``ALGOS``: the Stable-Baselines3 algorithms ``agents.train`` and ``agents.evaluate`` know, by
+name (each a ``stable_baselines3`` class, imported when asked for).
+``ENV_BASELINES``: for each environment id, the baselines (names in
+``agents.baselines.BASELINES``) an agent is compared with; the first is the strongest.
+A new task adds one line here; a new algorithm one entry in ``ALGOS`` and a
+``hyperparams/<algo>.yml``.
+"""
+ALGOS = {"ppo": "PPO", "sac": "SAC", "td3": "TD3"}
+
+ENV_BASELINES = {
+    "sph_gym/WaveMachine-v0": ("biesel_sine", "zero"),
+    "sph_gym/WaveAbsorb-v0": ("linear_absorber", "zero"),
+}
+
+
+def algo_class(name):
+    """The SB3 class of algorithm ``name`` (a key of ALGOS)."""
+    if name not in ALGOS:
+        raise ValueError(f"algo must be one of {sorted(ALGOS)}, got {name!r}")
+    import stable_baselines3
+    return getattr(stable_baselines3, ALGOS[name])
+
+
+def baseline_names(env_id):
+    """The baselines of ``env_id`` ("module:id" accepted), strongest first."""
+    key = env_id.split(":", 1)[-1]
+    if key not in ENV_BASELINES:
+        raise ValueError(f"no baselines registered for {env_id!r} (agents.registry.ENV_BASELINES "
+                         f"has {sorted(ENV_BASELINES)})")
+    return ENV_BASELINES[key]
+
+
+def make_baselines(env_id, env):
+    """{name: policy} of ``env_id``'s baselines, built for ``env``."""
+    from agents.baselines import make_baseline
+    return {name: make_baseline(name, env) for name in baseline_names(env_id)}

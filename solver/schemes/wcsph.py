@@ -1,0 +1,542 @@
+"""Weakly compressible SPH (WCSPH): the solver's first scheme.
+
+Why this scheme: every wall of a wave tank is a plane, the flows are gentle or impulsive but
+never need a pressure solve to stay stable, and an explicit scheme with a stiff equation of
+state is simple, robust on impacts and fully parallel. Its cost is the acoustic time step,
+which a large-time-step scheme (an incompressible pressure solver) would remove.
+
+Equations (docs/physics.md, "The WCSPH scheme"; i/j name the particle and its neighbour,
+r_ij = x_i - x_j, v_ij = v_i - v_j, grad_i W_ij = -F(r) r_ij, h = H/2):
+
+* continuity   ``drho_i = sum_j m (v_i - v_j) . grad_i W_ij``  (Monaghan 1992, eq. 2.17), or
+  density summation ``rho_i = sum_j m W_ij`` (+ the walls' missing kernel volume)
+* diffusion    ``drho_i += delta h c0 sum_j V_j 2 (rho_j - rho_i - rho^H_ji) F_ij``
+  (delta-SPH, Molteni & Colagrossi 2009, with the hydrostatic correction
+  ``rho^H_ji = rho0 g (z_i - z_j) / c0^2`` of Fourtakas et al. 2019)
+* pressure     ``a_i = -sum_j m (p_i/rho_i^2 + p_j/rho_j^2) grad_i W_ij``, p from the Tait or
+  linear equation of state (``solver.eos``) with a tension floor
+* art. visc.   ``Pi_ij = -alpha c0 h mu_ij / rhobar_ij``, ``mu_ij = h v_ij.r_ij / (r^2 + 0.01 h^2)``
+  for approaching pairs (Monaghan 1992, eq. 4.2; no beta term)
+* laminar      ``a_i += nu sum_j V_j (v_j - v_i) L(r_ij)`` (Morris et al. 1997)
+* gravity and the plane walls (``solver.walls``).
+
+Time integration: kick-drift-kick leapfrog with the density advanced like a position, from the
+half-step velocity, so the acoustic subsystem (rho, v) is leapfrogged too::
+
+    v_1/2   = v_n + dt/2 a_n
+    x_n+1   = x_n + dt v_1/2                       (then collisions with the planes at t_n+1)
+    rho_n+1 = rho_n + dt drho(x_n+1, v_1/2)        (or density summation at x_n+1)
+    a_n+1   = forces(x_n+1, v_1/2, rho_n+1)
+    v_n+1   = v_1/2 + dt/2 a_n+1
+
+(One fused pass with a density predictor was unstable without diffusion: the explicit-midpoint
+amplification sqrt(1 + (w dt)^4 / 4) > 1 grew a lattice mode e-fold every ~50 steps.) The time
+step is the smallest of the acoustic, body-force and viscous limits.
+
+A step is 7 parallel regions (kick-drift, the two slab colours of the continuity pass, the
+density update, the two colours of the force pass, the closing kick): the O(N) updates,
+including the pair passes' inputs (1/rho, p/rho^2, zeroed accumulators), are fused into the
+pass before them, because at 5,000 particles each fork-join costs about 1 % of the step.
+"""
+import math
+from collections import namedtuple
+from dataclasses import dataclass
+
+import numpy as np
+from numba import njit, prange
+
+from ..checks import check_choice, check_range
+from ..eos import EOS, density_from_pressure, floored_pressure, tension_floor
+from ..kernels import kernel_f, kernel_lap, kernel_w
+from ..neighbors import colour_slabs, slab_range
+from ..walls import VISC_EPS, collide_one, plane_terms
+from .base import (N_STATS, S_ABSORBED, S_AMAX, S_BAD, S_IMPULSE_WORK, S_NHIT, S_VMAX,
+                   S_WALL_POWER, SchemeSettings, TimeStep, acoustic_limit, body_force_limit,
+                   smallest_limit, viscous_limit)
+
+# no 'nnan'/'ninf': the divergence checks rely on NaN propagating
+FASTMATH = {'nsz', 'arcp', 'contract', 'afn', 'reassoc'}
+WALL_ALPHA_MIN = 0.02   # the walls' artificial viscosity is at least this (damps wall chatter)
+
+# the arrays the passes read and write, in storage (cell) order
+Fluid = namedtuple("Fluid", "x v rho p a drho inv_rho pr2 wall_power")
+# the scheme's constants as the passes read them (SI units)
+Params = namedtuple("Params", "h mass rho0 g c0 gamma eos alpha nu delta wall_alpha p_min "
+                              "c_R s_min")
+
+
+@dataclass(frozen=True)
+class WCSPH(SchemeSettings):
+    """Weakly compressible SPH settings (the fields of ``SchemeSettings`` and these).
+
+    Parameters
+    ----------
+    c0 : float or None
+        Artificial sound speed (m/s); None: ``c0_factor`` times the scene's ``v_ref``. The
+        density error scales as (v_max / c0)^2: c0 >= 10 v_max keeps it near 1 %.
+    c0_factor : float
+        c0 over v_ref when ``c0`` is None (1-200).
+    eos : str
+        "tait" (gamma = ``gamma``) or "linear" (``solver.eos``).
+    gamma : float
+        Tait exponent (1-10).
+    alpha : float
+        Monaghan artificial viscosity (0-2).
+    delta : float
+        delta-SPH density diffusion (0-1; 0 switches it off, which ruins waves).
+    density : str
+        "continuity" (the density advanced from drho/dt, default) or "summation" (the source
+        paper's eq. 5, with the walls' missing kernel volume filled in; no tension).
+    """
+    c0: float = None
+    c0_factor: float = 10.0
+    eos: str = "tait"
+    gamma: float = 7.0
+    alpha: float = 0.02
+    delta: float = 0.1
+    density: str = "continuity"
+
+    name = "wcsph"
+
+    def validate(self):
+        super().validate()
+        if self.c0 is not None:
+            check_range("c0", self.c0, 0, lo_open=True)
+        check_range("c0_factor", self.c0_factor, 1, 200)
+        check_choice("eos", self.eos, EOS)
+        check_range("gamma", self.gamma, 1, 10)
+        check_range("alpha", self.alpha, 0, 2)
+        check_range("delta", self.delta, 0, 1)
+        check_choice("density", self.density, ("continuity", "summation"))
+
+    def sound_speed(self, scene):
+        """c0 (m/s) for ``scene``."""
+        return self.c0 if self.c0 is not None else self.c0_factor * scene.v_ref
+
+    def lattice_compression(self, scene):
+        return scene.physics.g / self.sound_speed(scene) ** 2
+
+    def create(self, sim):
+        return WCSPHStep(self, sim)
+
+
+class WCSPHStep(TimeStep):
+    """The WCSPH time step of one simulation (see the module docstring)."""
+    carried = ("a", "drho", "inv_rho")
+    saved = ("drho", "a")
+
+    def __init__(self, settings, sim):
+        super().__init__(settings, sim)
+        sc = sim.scene
+        ph = sc.physics
+        n, dim = sim.n, sim.dim
+        self.c0 = settings.sound_speed(sc)
+        self._eos = EOS[settings.eos]
+        self._summation = settings.density == "summation"
+        # tension cut-off (eos.tension_floor); none at all with summation, which
+        # underestimates the density at the surface
+        p_min = 0.0 if self._summation else tension_floor(ph.rho0, self.c0)
+        self.a = np.zeros((n, dim))
+        self.drho = np.zeros(n)
+        self.inv_rho = np.zeros(n)      # scratch the fused passes fill (1/rho, p/rho^2)
+        self.pr2 = np.zeros(n)
+        self.wall_power = np.zeros(n)
+        self.params = Params(sc.h, sim.mass, ph.rho0, ph.g, self.c0, settings.gamma, self._eos,
+                             settings.alpha, ph.nu, settings.delta,
+                             max(settings.alpha, WALL_ALPHA_MIN), p_min, settings.c_R,
+                             sim.s_min)
+        self.speed_limit = self.c0
+        self.speed_limit_reason = (f"exceeds the sound speed c0={self.c0:.3g} m/s (the weakly "
+                                   f"compressible model broke down)")
+        self._close = summation_step if self._summation else continuity_step
+
+    def fluid(self):
+        s = self.sim
+        return Fluid(s._x, s._v, s._rho, s._p, self.a, self.drho, self.inv_rho, self.pr2,
+                     self.wall_power)
+
+    def initial_density(self, p_hydrostatic):
+        st = self.settings
+        return density_from_pressure(self._eos, p_hydrostatic, self.params.rho0, self.c0,
+                                     st.gamma)
+
+    def evaluate(self):
+        s = self.sim
+        fl = self.fluid()
+        if self._summation:
+            summation_pass(fl, s.neighbours, s.kernel, s.walls, self.params, s.dim)
+        pressure_prepare(fl, self.params, s.dim)
+        force_pass(fl, s.neighbours, s.kernel, s.walls, self.params, s.dim)
+        self.stats[S_VMAX] = np.sqrt((s._v ** 2).sum(axis=1)).max()
+        self.stats[S_AMAX] = np.sqrt((self.a ** 2).sum(axis=1)).max()
+
+    def stable_dt(self):
+        s = self.sim
+        vmax = max(self.stats[S_VMAX], s.wall_speed)
+        h = self.params.h
+        return smallest_limit({"acoustic": acoustic_limit(self.settings.cfl, h, self.c0, vmax),
+                               "body_force": body_force_limit(h, self.stats[S_AMAX]),
+                               "viscous": viscous_limit(h, self.params.nu)})
+
+    def step(self, dt):
+        s = self.sim
+        fl = self.fluid()
+        disp = kick_drift(fl, s._x_ref, s.walls.planes, self.params, dt, s.dim, self.stats)
+        if s.lists_stale(disp):
+            s.rebuild_neighbours()
+        self._close(fl, s.neighbours, s.kernel, s.walls, self.params, s.domain, dt, s.dim,
+                    self.stats)
+
+
+# ------------------------------------------------------------------------ the passes
+@njit(cache=True, parallel=True)
+def kick_drift(fl, x_ref, planes, prm, dt, dim, stats):
+    """Half kick, drift, collisions with the planes (already at t + dt), and the inputs of
+    the continuity pass (inv_rho = 1/rho, drho = 0), in one parallel pass. Returns the largest
+    displacement since the last neighbour-list build."""
+    x = fl.x
+    v = fl.v
+    a = fl.a
+    rho = fl.rho
+    inv_rho = fl.inv_rho
+    drho = fl.drho
+    s_min = prm.s_min
+    c_r = prm.c_R
+    mass = prm.mass
+    half = 0.5 * dt
+    d2max = 0.0
+    n_hit = 0
+    work = 0.0
+    for i in prange(x.shape[0]):
+        for d in range(dim):
+            v[i, d] += half * a[i, d]
+            x[i, d] += dt * v[i, d]
+        h, w = collide_one(x, v, i, planes, dim, s_min, c_r, mass)
+        inv_rho[i] = 1.0 / rho[i]
+        drho[i] = 0.0
+        n_hit += h
+        work += w
+        d2 = 0.0
+        for d in range(dim):
+            t = x[i, d] - x_ref[i, d]
+            d2 += t * t
+        d2max = max(d2max, d2)
+    stats[S_NHIT] = n_hit
+    stats[S_IMPULSE_WORK] = work
+    return math.sqrt(d2max)
+
+
+@njit(cache=True, parallel=True, fastmath=FASTMATH)
+def continuity_pass(fl, nb, kern, walls, prm, dim):
+    """drho/dt (continuity, delta-SPH diffusion, the walls' continuity terms) added to
+    fl.drho (zeroed by kick_drift), with fl.inv_rho = 1/rho given."""
+    x = fl.x
+    v = fl.v
+    rho = fl.rho
+    inv_rho = fl.inv_rho
+    drho_out = fl.drho
+    nbr = nb.nbr
+    nnbr = nb.nnbr
+    slab = nb.slab
+    kind = kern.kind
+    kc = kern.c
+    H = kern.H
+    H2 = H * H
+    hs = prm.h
+    m = prm.mass
+    rho0 = prm.rho0
+    c0 = prm.c0
+    delta = prm.delta
+    g = prm.g
+    dcoef = delta * hs * c0 * 2.0 * m
+    hyd = rho0 * g / (c0 * c0)      # hydrostatic density gradient (kg/m^4)
+    for colour in range(2):
+        for k in prange(colour_slabs(slab, colour)):
+            lo, hi = slab_range(slab, colour, k)
+            for i in range(lo, hi):
+                dr = 0.0
+                rhoi = rho[i]
+                xi0 = x[i, 0]
+                xi1 = x[i, 1]
+                xi2 = x[i, 2] if dim == 3 else 0.0
+                vi0 = v[i, 0]
+                vi1 = v[i, 1]
+                vi2 = v[i, 2] if dim == 3 else 0.0
+                for jj in range(nnbr[i]):
+                    j = nbr[i, jj]
+                    r0 = xi0 - x[j, 0]
+                    r1 = xi1 - x[j, 1]
+                    r2 = (xi2 - x[j, 2]) if dim == 3 else 0.0
+                    rr = r0 * r0 + r1 * r1 + r2 * r2
+                    if rr >= H2:
+                        continue
+                    f = kernel_f(kind, math.sqrt(rr), H, kc)       # grad_i W = -f r_ij
+                    vr = (vi0 - v[j, 0]) * r0 + (vi1 - v[j, 1]) * r1
+                    if dim == 3:
+                        vr += (vi2 - v[j, 2]) * r2
+                    cont = m * f * vr                    # the same for i and j
+                    dj = -cont
+                    dr -= cont
+                    if delta > 0.0:
+                        rz = r1 if dim == 2 else r2                  # z_i - z_j
+                        diff = rho[j] - rhoi - hyd * rz
+                        dr += dcoef * diff * f * inv_rho[j]
+                        dj -= dcoef * diff * f * inv_rho[i]
+                    drho_out[j] += dj
+                w_dr, _, _, _, _, _ = plane_terms(walls, kern, x[i], vi0, vi1, vi2, rhoi, 0.0,
+                                                  0.0, g, 0.0, dim)
+                drho_out[i] += dr + w_dr
+
+
+@njit(cache=True, inline="always")
+def prepare_forces_one(rho, p, inv_rho, pr2, a, dim, i):
+    """The force pass's inputs for particle i: inv_rho = 1/rho, pr2 = p/rho^2, a = 0.
+    (Arrays, not the Fluid tuple: parfors lost stores through tuple fields in a prange.)"""
+    r = 1.0 / rho[i]
+    inv_rho[i] = r
+    pr2[i] = p[i] * r * r
+    for d in range(dim):
+        a[i, d] = 0.0
+
+
+@njit(cache=True, parallel=True)
+def update_density_pressure(fl, prm, dt, dim):
+    """rho += dt drho, p = floored_pressure(rho), and the inputs of the force pass (inv_rho,
+    p/rho^2, a = 0), in one parallel pass."""
+    rho = fl.rho
+    drho = fl.drho
+    p = fl.p
+    inv_rho = fl.inv_rho
+    pr2 = fl.pr2
+    a = fl.a
+    eos, rho0, c0, gamma, p_min = prm.eos, prm.rho0, prm.c0, prm.gamma, prm.p_min
+    for i in prange(rho.shape[0]):
+        r = rho[i] + dt * drho[i]
+        rho[i] = r
+        p[i] = floored_pressure(eos, r, rho0, c0, gamma, p_min)
+        prepare_forces_one(rho, p, inv_rho, pr2, a, dim, i)
+
+
+@njit(cache=True, parallel=True)
+def pressure_prepare(fl, prm, dim):
+    """p = floored_pressure(rho) and the force pass's inputs, in one parallel pass."""
+    rho = fl.rho
+    p = fl.p
+    inv_rho = fl.inv_rho
+    pr2 = fl.pr2
+    a = fl.a
+    eos, rho0, c0, gamma, p_min = prm.eos, prm.rho0, prm.c0, prm.gamma, prm.p_min
+    for i in prange(rho.shape[0]):
+        p[i] = floored_pressure(eos, rho[i], rho0, c0, gamma, p_min)
+        prepare_forces_one(rho, p, inv_rho, pr2, a, dim, i)
+
+
+@njit(cache=True, parallel=True, fastmath=FASTMATH)
+def force_pass(fl, nb, kern, walls, prm, dim):
+    """Accelerations (pressure, artificial and laminar viscosity, gravity, walls) added to
+    fl.a (zeroed by the caller), with inv_rho = 1/rho and pr2 = p/rho^2 given.
+    ``fl.wall_power[i]`` receives the power the walls' pressure terms put into particle i (W)."""
+    x = fl.x
+    v = fl.v
+    rho = fl.rho
+    p = fl.p
+    inv_rho = fl.inv_rho
+    pr2 = fl.pr2
+    a_out = fl.a
+    wall_power = fl.wall_power
+    nbr = nb.nbr
+    nnbr = nb.nnbr
+    slab = nb.slab
+    kind = kern.kind
+    kc = kern.c
+    H = kern.H
+    H2 = H * H
+    hs = prm.h
+    eps = VISC_EPS * hs * hs
+    m = prm.mass
+    c0 = prm.c0
+    alpha = prm.alpha
+    nu = prm.nu
+    g = prm.g
+    av = 2.0 * alpha * c0 * hs     # Pi_ij = -av vr / ((r^2 + eps) (rho_i + rho_j)) for vr < 0
+    visc_w = prm.wall_alpha * c0 * hs * hs * 2.0
+    zi = dim - 1
+    for colour in range(2):
+        for k in prange(colour_slabs(slab, colour)):
+            lo, hi = slab_range(slab, colour, k)
+            for i in range(lo, hi):
+                ax = 0.0
+                ay = 0.0
+                az = 0.0
+                rhoi = rho[i]
+                pi_r2 = pr2[i]
+                xi0 = x[i, 0]
+                xi1 = x[i, 1]
+                xi2 = x[i, 2] if dim == 3 else 0.0
+                vi0 = v[i, 0]
+                vi1 = v[i, 1]
+                vi2 = v[i, 2] if dim == 3 else 0.0
+                for jj in range(nnbr[i]):
+                    j = nbr[i, jj]
+                    r0 = xi0 - x[j, 0]
+                    r1 = xi1 - x[j, 1]
+                    r2 = (xi2 - x[j, 2]) if dim == 3 else 0.0
+                    rr = r0 * r0 + r1 * r1 + r2 * r2
+                    if rr >= H2:
+                        continue
+                    r = math.sqrt(rr)
+                    f = kernel_f(kind, r, H, kc)       # grad_i W = -f r_ij
+                    v0 = vi0 - v[j, 0]
+                    v1 = vi1 - v[j, 1]
+                    v2 = (vi2 - v[j, 2]) if dim == 3 else 0.0
+                    vr = v0 * r0 + v1 * r1 + v2 * r2
+                    # artificial viscosity for approaching pairs only, branch-free: about
+                    # half the pairs approach, in no order a branch predictor could learn
+                    coef = pi_r2 + pr2[j] - av * min(vr, 0.0) / ((rr + eps) * (rhoi + rho[j]))
+                    # a_i -= m coef grad_i W = + m coef f r_ij; a_j gets the opposite
+                    sc = m * coef * f
+                    ax += sc * r0
+                    ay += sc * r1
+                    az += sc * r2
+                    bx = -sc * r0
+                    by = -sc * r1
+                    bz = -sc * r2
+                    if nu > 0.0:
+                        lw = nu * m * kernel_lap(kind, r, H, kc)
+                        li = lw * inv_rho[j]
+                        lj = lw * inv_rho[i]
+                        ax -= li * v0
+                        ay -= li * v1
+                        az -= li * v2
+                        bx += lj * v0
+                        by += lj * v1
+                        bz += lj * v2
+                    a_out[j, 0] += bx
+                    a_out[j, 1] += by
+                    if dim == 3:
+                        a_out[j, 2] += bz
+                _, wx, wy, wz, pw, _ = plane_terms(walls, kern, x[i], vi0, vi1, vi2, rhoi,
+                                                   pi_r2, p[i], g, visc_w, dim)
+                wall_power[i] = m * pw
+                a_out[i, 0] += ax + wx
+                a_out[i, 1] += ay + wy
+                if dim == 3:
+                    a_out[i, 2] += az + wz
+                a_out[i, zi] -= g
+
+
+@njit(cache=True, parallel=True)
+def summation_pass(fl, nb, kern, walls, prm, dim):
+    """rho_i = sum_j m W_ij + rho0 Gam (the source paper's eq. 5 with the walls' missing
+    kernel volume filled in)."""
+    x = fl.x
+    v = fl.v
+    rho_out = fl.rho
+    nbr = nb.nbr
+    nnbr = nb.nnbr
+    slab = nb.slab
+    kind = kern.kind
+    kc = kern.c
+    H = kern.H
+    H2 = H * H
+    m = prm.mass
+    rho0 = prm.rho0
+    n = x.shape[0]
+    for i in prange(n):
+        rho_out[i] = 0.0
+    for colour in range(2):
+        for k in prange(colour_slabs(slab, colour)):
+            lo, hi = slab_range(slab, colour, k)
+            for i in range(lo, hi):
+                acc = m * kernel_w(kind, 0.0, H, kc)
+                for jj in range(nnbr[i]):
+                    j = nbr[i, jj]
+                    rr = 0.0
+                    for d in range(dim):
+                        t = x[i, d] - x[j, d]
+                        rr += t * t
+                    if rr < H2:
+                        w = m * kernel_w(kind, math.sqrt(rr), H, kc)
+                        acc += w
+                        rho_out[j] += w
+                _, _, _, _, _, gam = plane_terms(walls, kern, x[i], 0.0, 0.0, 0.0, rho0, 0.0,
+                                                 0.0, 0.0, 0.0, dim)
+                rho_out[i] += acc + rho0 * gam
+
+
+@njit(cache=True, parallel=True)
+def kick_absorb_check(fl, dom, mass, dt, dim, stats):
+    """Closing half kick, the absorbing zone (v *= exp(-sigma(x) dt), sigma = sigma_max
+    ((x - x0)/(x1 - x0))^2), the step report (``base.S_*``) and the divergence check (first
+    particle with a non-finite state or outside the tank; the vertical top is open), in one
+    parallel pass. The state update is per particle, so it is the same for any thread count."""
+    x = fl.x
+    v = fl.v
+    a = fl.a
+    rho = fl.rho
+    wall_power = fl.wall_power
+    tank_lo = dom.tank_lo
+    tank_hi = dom.tank_hi
+    margin = dom.margin
+    n = x.shape[0]
+    half = 0.5 * dt
+    x0 = dom.absorber[0]
+    x1 = dom.absorber[1]
+    smax = dom.absorber[2]
+    removed = 0.0
+    vmax2 = 0.0
+    amax2 = 0.0
+    power = 0.0
+    bad = n
+    for i in prange(n):
+        s_v = 0.0
+        s_a = 0.0
+        for d in range(dim):
+            v[i, d] += half * a[i, d]
+            s_a += a[i, d] * a[i, d]
+        if smax > 0.0 and x[i, 0] > x0:
+            q = min((x[i, 0] - x0) / (x1 - x0), 1.0)
+            f = math.exp(-smax * q * q * dt)
+            v2 = 0.0
+            for d in range(dim):
+                v2 += v[i, d] * v[i, d]
+                v[i, d] *= f
+            removed += 0.5 * mass * v2 * (1.0 - f * f)
+        ok = math.isfinite(rho[i])
+        for d in range(dim):
+            s_v += v[i, d] * v[i, d]
+            ok = ok and math.isfinite(x[i, d]) and math.isfinite(v[i, d])
+            ok = ok and x[i, d] >= tank_lo[d] - margin
+            if d < dim - 1:
+                ok = ok and x[i, d] <= tank_hi[d] + margin
+        if not ok:
+            bad = min(bad, i)
+        vmax2 = max(vmax2, s_v)
+        amax2 = max(amax2, s_a)
+        power += wall_power[i]
+    stats[S_ABSORBED] = removed
+    stats[S_VMAX] = math.sqrt(vmax2)
+    stats[S_AMAX] = math.sqrt(amax2)
+    stats[S_WALL_POWER] = power
+    stats[S_BAD] = bad if bad < n else -1
+
+
+@njit(cache=True)
+def continuity_step(fl, nb, kern, walls, prm, dom, dt, dim, stats):
+    """The rest of a step after kick_drift (and the list rebuild), continuity density."""
+    continuity_pass(fl, nb, kern, walls, prm, dim)
+    update_density_pressure(fl, prm, dt, dim)
+    force_pass(fl, nb, kern, walls, prm, dim)
+    kick_absorb_check(fl, dom, prm.mass, dt, dim, stats)
+
+
+@njit(cache=True)
+def summation_step(fl, nb, kern, walls, prm, dom, dt, dim, stats):
+    """The rest of a step after kick_drift (and the list rebuild), summation density."""
+    summation_pass(fl, nb, kern, walls, prm, dim)
+    pressure_prepare(fl, prm, dim)
+    force_pass(fl, nb, kern, walls, prm, dim)
+    kick_absorb_check(fl, dom, prm.mass, dt, dim, stats)
+
+
+__all__ = ["WCSPH", "WCSPHStep", "Fluid", "Params", "N_STATS"]

@@ -1,0 +1,64 @@
+"""The pair terms are antisymmetric: over all particles they cancel, so the fluid's total
+force is its weight plus what the walls exert, to round-off."""
+import numpy as np
+import pytest
+from numba import njit
+
+from solver import Simulation, scenes
+from solver.scene import FluidBlock
+from solver.walls import plane_terms
+
+
+@njit(cache=True)
+def _wall_force(x, v, rho, pr2, p, walls, kern, g, visc, dim):
+    f = np.zeros(3)
+    for i in range(x.shape[0]):
+        vz = v[i, 2] if dim == 3 else 0.0
+        _, ax, ay, az, _, _ = plane_terms(walls, kern, x[i], v[i, 0], v[i, 1], vz, rho[i],
+                                          pr2[i], p[i], g, visc, dim)
+        f[0] += ax
+        f[1] += ay
+        f[2] += az
+    return f
+
+
+def _disturbed(sim, seed):
+    """Jiggle positions (by up to 0.2 dx) and velocities, then evaluate the forces."""
+    rng = np.random.default_rng(seed)
+    sim._x += rng.uniform(-0.2, 0.2, sim._x.shape) * sim.scene.dx
+    sim.set_velocity(rng.normal(0, 0.05, (sim.n, sim.dim)))
+    sim.rebuild_neighbours()
+    sim.scheme.evaluate()
+
+
+@pytest.mark.parametrize("dim", [2, 3])
+def test_total_force_is_weight_plus_walls(dim):
+    sc = scenes.dam_break(dim=dim, dx=0.006) if dim == 2 else scenes.dam_break(
+        dim=3, dx=0.04, column_width=0.2, column_height=0.3, tank_length=0.5, tank_height=0.4,
+        width=0.3)
+    sim = Simulation(sc)
+    _disturbed(sim, dim)
+    st = sim.scheme
+    g = sc.physics.g
+    prm = st.params
+    visc = prm.wall_alpha * prm.c0 * prm.h * prm.h * 2.0
+    walls = _wall_force(sim._x, sim._v, sim._rho, st.pr2, sim._p, sim.walls, sim.kernel, g,
+                        visc, dim)[:dim]
+    total = st.a.sum(axis=0)
+    weight = np.zeros(dim)
+    weight[-1] = -g * sim.n
+    scale = np.abs(st.a).sum()
+    assert np.abs(walls).max() > 1e-3 * scale           # the walls do carry the column
+    np.testing.assert_allclose(total, weight + walls, atol=1e-11 * scale)
+
+
+def test_free_blob_feels_only_gravity():
+    """A blob far from every wall: the pair forces sum to zero exactly (to round-off)."""
+    from dataclasses import replace
+    sc = scenes.hydrostatic_tank(dx=0.02, length=1.0, depth=0.3)
+    sc = replace(sc, fluid=(FluidBlock((0.4, 0.2), (0.6, 0.4)),), tank_hi=(1.0, 0.8))
+    sim = Simulation(sc)
+    _disturbed(sim, 3)
+    a = sim.scheme.a
+    np.testing.assert_allclose(a.sum(axis=0), [0.0, -sc.physics.g * sim.n],
+                               atol=1e-11 * np.abs(a).sum())

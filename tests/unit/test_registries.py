@@ -1,0 +1,67 @@
+"""The registries: a new wavemaker type is one class and one line, env ids and baselines
+come from one list each, and the scheme registry refuses what it does not know."""
+import math
+
+import pytest
+
+from solver import Simulation, scenes, schemes, theory, wavemakers
+
+
+class _DeepPiston(wavemakers.Piston):
+    """A test wavemaker: a piston whose stroke is doubled by a linkage (lever 2)."""
+    name = "test_double_piston"
+
+    def amplitude(self, stroke, depth):
+        return 0.25 * stroke
+
+    def lever(self, depth):
+        return 2.0
+
+
+def test_new_wavemaker_is_one_class_and_one_line():
+    wavemakers.register(_DeepPiston())
+    try:
+        sc = scenes.wave_machine(dim=2, dx=0.05, length=1.5, paddle="test_double_piston",
+                                 stroke=0.04)
+        assert sc.planes[1].motion.amplitude == pytest.approx(0.01)
+        assert sc.meta["biesel_height"] == pytest.approx(
+            theory.biesel_ratio("test_double_piston", 1.0, 0.3) * 0.04)
+        Simulation(sc).advance(0.02)
+    finally:
+        del wavemakers.WAVEMAKERS["test_double_piston"]
+    with pytest.raises(ValueError, match="paddle"):
+        scenes.wave_machine(paddle="test_double_piston")
+
+
+def test_flap_and_piston_registered():
+    assert set(wavemakers.WAVEMAKERS) >= {"piston", "flap"}
+    f = wavemakers.get("flap")
+    assert f.amplitude(0.04, 0.3) == pytest.approx(math.atan(0.02 / 0.3))
+    assert f.lever(0.3) == 0.3 and wavemakers.get("piston").lever(0.3) == 1.0
+
+
+def test_env_ids_and_baselines_from_one_list():
+    import gymnasium as gym
+
+    import sph_gym
+    from agents.baselines import BASELINES
+    from agents.registry import ALGOS, ENV_BASELINES, baseline_names
+    assert set(sph_gym.ENV_IDS) == set(sph_gym.ENVS) and all(i in gym.registry for i in sph_gym.ENVS)
+    assert set(ENV_BASELINES) == set(sph_gym.ENVS)
+    for env_id in sph_gym.ENVS:
+        assert all(b in BASELINES for b in baseline_names(env_id))
+        assert baseline_names(f"sph_gym:{env_id}") == baseline_names(env_id)
+    assert set(ALGOS) == {"ppo", "sac", "td3"}
+    with pytest.raises(ValueError, match="no baselines"):
+        baseline_names("sph_gym/Nope-v0")
+
+
+def test_scheme_registry():
+    assert schemes.SCHEMES == {"wcsph": schemes.WCSPH}
+    s = schemes.scheme_from({"name": "wcsph", "alpha": 0.07}, alpha=0.02, delta=0.2)
+    assert s.alpha == 0.07 and s.delta == 0.2
+    assert schemes.scheme_from(None, alpha=0.05).alpha == 0.05
+    with pytest.raises(ValueError, match="scheme name"):
+        schemes.scheme_from({"name": "dfsph"})
+    with pytest.raises(ValueError, match="'speed'"):
+        schemes.scheme_from({"speed": 3})
