@@ -1,7 +1,7 @@
 """Equations of state for weakly compressible SPH.
 
 ``LINEAR``: ``p = c0^2 (rho - rho0)`` -- the source paper's eq. 15 in its corrected form
-``p = k (rho - rho0)`` (physics.md section 8), with the stiffness tied to the sound speed, ``k = c0^2``.
+``p = k (rho - rho0)`` (docs/physics.md, "The source paper"), with the stiffness tied to the sound speed, ``k = c0^2``.
 
 ``TAIT``: ``p = B ((rho/rho0)^gamma - 1)``, ``B = rho0 c0^2 / gamma``, ``gamma = 7``
 (Becker & Teschner 2007, the paper's reference [1]; Monaghan 1994).

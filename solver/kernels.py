@@ -8,7 +8,7 @@ Two kernel *sets* are provided; a set gives the three functions the solver needs
 * ``L(r)``   -- the Laplacian weight, ``lap(v)_i = sum_j V_j (v_j - v_i) L(r_ij)`` (laminar viscosity).
 
 ``MULLER``: the source paper's set (Mueller et al. 2003; paper eqs. 13, 18, 20) with the
-corrections of physics.md section 8: poly6 ``(H^2 - r^2)^3`` for W, the spiky gradient for F and the
+corrections of docs/physics.md ("The source paper"): poly6 ``(H^2 - r^2)^3`` for W, the spiky gradient for F and the
 viscosity-kernel Laplacian for L, each with its own 2-D and 3-D constant.
 
 ``WENDLAND``: Wendland C2, ``W = C (1 - q)^4 (1 + 4q)``, ``q = r/H`` (Dehnen & Aly 2012), with

@@ -33,6 +33,9 @@ TANK_MARGIN = 1e-9     # m: the divergence check's tolerance beyond the collisio
 
 # read-only views of the particle arrays in storage order (``Simulation.particles``)
 Particles = namedtuple("Particles", "x v rho p pid")
+# the shared arrays a scheme's passes write (``Simulation.scheme_arrays``): positions at the
+# last neighbour-list build too, for the displacement the scheme's drift reports
+SchemeArrays = namedtuple("SchemeArrays", "x v rho p x_ref")
 
 
 class SimulationError(RuntimeError):
@@ -168,6 +171,11 @@ class Simulation:
         self.first_call_seconds = _time.perf_counter() - t0
         if not (np.isfinite(self.scheme.stats).all() and np.isfinite(self._rho).all()):
             raise SimulationError("non-finite initial state", self.time, self.n_steps, -1)
+
+    def scheme_arrays(self):
+        """The shared particle arrays, writable, in storage order: for the scheme's passes
+        only (everything else reads ``particles`` and writes through ``set_velocity``)."""
+        return SchemeArrays(self._x, self._v, self._rho, self._p, self._x_ref)
 
     # ---------------------------------------------------------------- neighbours
     def _set_neighbours(self):

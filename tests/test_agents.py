@@ -32,8 +32,10 @@ def test_train_smoke_save_load_evaluate(algo, tmp_path):
                   "--timesteps", "64", "--n-envs", "1", "--out", str(out), "--eval-freq", "40",
                   "--eval-episodes", "1", "--checkpoint-freq", "32", "--env-kwargs", ENV_KW,
                   "--no-progress"] + SMALL[algo])
-    assert "trained" in stdout
-    assert (out / "model.zip").exists() and (out / "config.json").exists()
+    cfg = json.loads((out / "config.json").read_text())
+    assert cfg["algo"] == algo and cfg["timesteps"] >= 64 and cfg["wall_s"] > 0
+    assert f"trained {algo} on sph_gym/WaveMachine-v0: {cfg['timesteps']} steps" in stdout
+    assert (out / "model.zip").exists()
     assert (out / "evaluations.npz").exists()              # EvalCallback ran
     assert any((out / "checkpoints").iterdir())            # CheckpointCallback ran
     if algo == "ppo":                                      # VecNormalize saved beside the model
@@ -44,10 +46,22 @@ def test_train_smoke_save_load_evaluate(algo, tmp_path):
         run(["agents.train", "--algo", algo, "--env", "sph_gym/WaveMachine-v0", "--timesteps",
              "32", "--n-envs", "1", "--out", str(tmp_path / "resumed"), "--resume", str(ck),
              "--env-kwargs", ENV_KW, "--no-progress"] + SMALL[algo])
-    ev = run(["agents.evaluate", "--model", str(out / "model.zip"), "--episodes", "1",
-              "--no-video"])
-    assert algo in ev and "biesel_sine" in ev
+    run(["agents.evaluate", "--model", str(out / "model.zip"), "--episodes", "1", "--no-video"])
     assert (out / "evaluation.png").exists()
+    # the CSV holds the agent and each registered baseline on the same seed, and a baseline's
+    # return is what a direct rollout of that seed gives
+    import csv
+
+    import gymnasium as gym
+
+    import sph_gym  # noqa: F401
+    from agents.baselines import Zero, rollout
+    from agents.registry import baseline_names
+    with open(out / "evaluation.csv") as f:
+        rows = {r["policy"]: (int(r["seed"]), float(r["return"])) for r in csv.DictReader(f)}
+    assert set(rows) == {algo, *baseline_names("sph_gym/WaveMachine-v0")}
+    R0, *_ = rollout(gym.make("sph_gym/WaveMachine-v0", episode_seconds=1.0), Zero(), seed=1000)
+    assert rows["zero"] == (1000, pytest.approx(R0, abs=1e-4))
 
 
 def test_sine_script(tmp_path):

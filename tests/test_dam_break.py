@@ -1,4 +1,4 @@
-"""Dam break against Martin & Moyce (1952), n^2 = 2 (physics.md section 5)."""
+"""Dam break against Martin & Moyce (1952), n^2 = 2 (docs/physics.md, "Dam break")."""
 import math
 
 import numpy as np

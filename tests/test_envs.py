@@ -66,8 +66,12 @@ def test_same_seed_same_rollout_any_threads(env_id):
     numba.set_num_threads(n0)
     np.testing.assert_array_equal(a[0], b[0])
     np.testing.assert_array_equal(a[1], b[1])
-    c = rollout_obs(env_id, 8, n=1)
-    assert not np.array_equal(a[0][0], c[0][0]) or a[2] != c[2]
+    # another seed draws another episode: a different target or disturbance at reset
+    env = gym.make(env_id)
+    keys = ("target_height", "target_period") if "Machine" in env_id else ("mode", "amplitude")
+    i7, i8 = env.reset(seed=7)[1], env.reset(seed=8)[1]
+    assert all(k in i7 for k in keys) and any(i7[k] != i8[k] for k in keys)
+    assert env.reset(seed=7)[1] == i7
 
 
 def test_bad_actions_and_config():
@@ -165,7 +169,18 @@ def test_render_rgb_array_and_record_video(tmp_path):
     env.reset(seed=0)
     frame = env.render()
     assert frame.ndim == 3 and frame.shape[2] == 3 and frame.dtype == np.uint8
-    assert frame.std() > 5
+    # the still water is drawn solid below the still-water line and the air above it is
+    # background (tests/unit/test_render.py checks the gaps at other scales)
+    u = env.unwrapped
+    r = u._renderer.rast
+    i0, j_top = r.to_px(0.1, 0.8 * u.depth)
+    i1, j_bot = r.to_px(u.scene.absorber.x_start, 0.1 * u.depth)   # (the damped zone settles
+                                                                    # less regularly)
+    _, j_air = r.to_px(0.0, 1.3 * u.depth)
+    tint = np.array([245, 245, 245])
+    assert not np.all(frame[j_top:j_bot, i0:i1] == tint, axis=2).any()
+    air = frame[j_air, i0:i1]
+    assert np.all((air == tint) | (np.abs(air.astype(int) - [247, 238, 207]) <= 1), axis=1).all()
     done = False
     while not done:
         *_, term, trunc, _ = env.step(np.ones(1, dtype=np.float32))
@@ -190,16 +205,37 @@ def test_async_vector_env():
     envs.close()
 
 
-@pytest.mark.parametrize("disturbance,opts", [("hump", {"amplitude": 0.015, "centre": 0.8}),
-                                              ("paddle", None)])
-def test_absorber_other_disturbances(disturbance, opts):
-    env = gym.make("sph_gym/WaveAbsorb-v0", disturbance=disturbance, episode_seconds=6.0)
-    R_a, *_ = rollout(env, LinearAbsorber(env), seed=0, options=opts)
-    R_0, *_ = rollout(env, Zero(), seed=0, options=opts)
+def _rewards(env, policy, seed, options=None):
+    obs, info = env.reset(seed=seed, options=options)
+    policy.reset(obs, info)
+    rs, done = [], False
+    while not done:
+        obs, r, term, trunc, info = env.step(policy(obs, info))
+        rs.append(r)
+        done = term or trunc
+    return np.array(rs)
+
+
+def test_absorber_on_a_hump():
+    env = gym.make("sph_gym/WaveAbsorb-v0", disturbance="hump", episode_seconds=6.0)
+    opts = {"amplitude": 0.015, "centre": 0.8}
+    R_a = _rewards(env, LinearAbsorber(env), 0, opts).sum()
+    R_0 = _rewards(env, Zero(), 0, opts).sum()
     assert R_a > 1.3 * R_0
-    if disturbance == "paddle":
-        # a fixed wall doubles the wave (standing wave): about -1 per step once it is full
-        assert R_0 / 120 < -0.6
+
+
+def test_absorber_against_incident_waves():
+    """Regular waves from the far paddle: once they have reached the wall and come back
+    (after ~4.8 s), a perfect absorber leaves the incident wave only -- its surface energy is
+    half the reference E_0, a reward of -1/2 -- while a fixed wall makes a standing wave of
+    twice the height, about -1 (and more as the closed tank keeps filling)."""
+    env = gym.make("sph_gym/WaveAbsorb-v0", disturbance="paddle", episode_seconds=6.0)
+    r_a = _rewards(env, LinearAbsorber(env), 0)
+    r_0 = _rewards(env, Zero(), 0)
+    late = slice(96, 120)                     # 4.8-6 s: two incident periods
+    assert -0.6 < r_a[late].mean() < -0.4, r_a[late].mean()
+    assert r_0[late].mean() < -0.8, r_0[late].mean()
+    assert r_a.sum() > 1.1 * r_0.sum()
 
 
 def test_3d_environment_runs():

@@ -1,4 +1,4 @@
-"""Hydrostatic tank (physics.md section 1): floor pressure, flat surface, fluid at rest."""
+"""Hydrostatic tank (docs/physics.md, "Hydrostatics"): floor pressure, flat surface, fluid at rest."""
 import math
 
 import numpy as np

@@ -24,6 +24,12 @@ def test_hard_case(name):
 
 
 def test_float32_is_rejected_not_ignored():
-    """The solver runs in float64 only; asking for float32 is an error, not a silent no-op."""
-    with pytest.raises(TypeError):
-        scenes.hydrostatic_tank(dtype="float32")
+    """The solver runs in float64 only: a float32 setting, in the scheme's settings or on the
+    command line, is refused by name, never silently ignored."""
+    import subprocess
+    import sys
+    with pytest.raises(ValueError, match="no setting 'dtype'"):
+        scenes.hydrostatic_tank(scheme={"dtype": "float32"})
+    r = subprocess.run([sys.executable, "-m", "solver", "run", "hydrostatic_tank", "--set",
+                        "dtype=float32"], capture_output=True, text=True, timeout=300)
+    assert r.returncode != 0 and "dtype" in r.stderr

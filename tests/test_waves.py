@@ -1,4 +1,4 @@
-"""Waves: standing-wave period (physics.md section 3) and wavemaker heights against Biesel
+"""Waves: standing-wave period (docs/physics.md, "Sloshing") and wavemaker heights against Biesel
 (section 4)."""
 
 import pytest

@@ -112,7 +112,7 @@ class SchemeSettings:
 
 class TimeStep:
     """One scheme running one simulation. Subclasses set the class attributes and implement
-    the methods below; ``sim`` gives them the shared arrays (``sim.particles_storage()``),
+    the methods below; ``sim`` gives them the shared arrays (``sim.scheme_arrays()``),
     the neighbour lists (``sim.neighbours``), the walls (``sim.walls``), the kernel
     (``sim.kernel``) and the domain (``sim.domain``).
 

@@ -151,8 +151,8 @@ class WCSPHStep(TimeStep):
         self._close = summation_step if self._summation else continuity_step
 
     def fluid(self):
-        s = self.sim
-        return Fluid(s._x, s._v, s._rho, s._p, self.a, self.drho, self.inv_rho, self.pr2,
+        sa = self.sim.scheme_arrays()
+        return Fluid(sa.x, sa.v, sa.rho, sa.p, self.a, self.drho, self.inv_rho, self.pr2,
                      self.wall_power)
 
     def initial_density(self, p_hydrostatic):
@@ -167,7 +167,7 @@ class WCSPHStep(TimeStep):
             summation_pass(fl, s.neighbours, s.kernel, s.walls, self.params, s.dim)
         pressure_prepare(fl, self.params, s.dim)
         force_pass(fl, s.neighbours, s.kernel, s.walls, self.params, s.dim)
-        self.stats[S_VMAX] = np.sqrt((s._v ** 2).sum(axis=1)).max()
+        self.stats[S_VMAX] = np.sqrt((fl.v ** 2).sum(axis=1)).max()
         self.stats[S_AMAX] = np.sqrt((self.a ** 2).sum(axis=1)).max()
 
     def stable_dt(self):
@@ -181,7 +181,8 @@ class WCSPHStep(TimeStep):
     def step(self, dt):
         s = self.sim
         fl = self.fluid()
-        disp = kick_drift(fl, s._x_ref, s.walls.planes, self.params, dt, s.dim, self.stats)
+        disp = kick_drift(fl, s.scheme_arrays().x_ref, s.walls.planes, self.params, dt, s.dim,
+                          self.stats)
         if s.lists_stale(disp):
             s.rebuild_neighbours()
         self._close(fl, s.neighbours, s.kernel, s.walls, self.params, s.domain, dt, s.dim,
