@@ -135,6 +135,7 @@ class Simulation:
         self._rho = np.zeros(n)
         self._p = np.zeros(n)
         self._pid = np.arange(n, dtype=np.int64)
+        self._x_ref = np.zeros((n, dim))        # positions at the last list build
         # the scheme: its own arrays, passes, limits and step report
         self.scheme = scene.scheme.create(self)
         self._rho[:] = self.scheme.initial_density(p_hyd)
@@ -147,7 +148,6 @@ class Simulation:
         self._buf1 = np.zeros(n)
         self._ibuf = np.zeros(n, dtype=np.int64)
         self._skin = SKIN * self.H
-        self._x_ref = np.zeros((n, dim))
         self._nbr = np.zeros((n, LIST_CAPACITY[dim]), dtype=np.int32)
         self._nnbr = np.zeros(n, dtype=np.int32)
         self._set_neighbours()

@@ -47,6 +47,35 @@ N_STATS = 7
 Domain = namedtuple("Domain", "absorber tank_lo tank_hi margin")
 
 
+class CompiledCall:
+    """Call a Numba function through the compiled entry point of its first call's types.
+
+    A dispatcher types its arguments on every call, and for a named tuple that typing runs in
+    Python (about 5 us a call for the step's tuples, 7 % of a 400-particle step on one
+    thread); the entry point of the already compiled overload skips it. The passes are always
+    called with the same types (the tuples hold the same C-contiguous float64 / int arrays
+    and Python scalars), so the first call's overload serves every later one. Falls back to
+    the dispatcher if the entry point cannot be found."""
+
+    def __init__(self, dispatcher):
+        self.dispatcher = dispatcher
+        self._entry = None
+
+    def __call__(self, *args):
+        if self._entry is not None:
+            return self._entry(*args)
+        out = self.dispatcher(*args)
+        try:
+            sig = tuple(self.dispatcher.typeof_pyval(a) for a in args)
+            self._entry = self.dispatcher.overloads[sig].entry_point
+        except (AttributeError, KeyError):
+            self._entry = self.dispatcher
+        return out
+
+    def __reduce__(self):          # pickles as the dispatcher (entry points do not pickle)
+        return (CompiledCall, (self.dispatcher,))
+
+
 def smallest_limit(limits):
     """(dt, name) of the smallest of the named time-step limits ``{name: dt}``."""
     name = min(limits, key=limits.get)

@@ -51,8 +51,8 @@ from ..kernels import kernel_f, kernel_lap, kernel_w
 from ..neighbors import colour_slabs, slab_range
 from ..walls import VISC_EPS, collide_one, plane_terms
 from .base import (N_STATS, S_ABSORBED, S_AMAX, S_BAD, S_IMPULSE_WORK, S_NHIT, S_VMAX,
-                   S_WALL_POWER, SchemeSettings, TimeStep, acoustic_limit, body_force_limit,
-                   smallest_limit, viscous_limit)
+                   S_WALL_POWER, CompiledCall, SchemeSettings, TimeStep, acoustic_limit,
+                   body_force_limit, smallest_limit, viscous_limit)
 
 # no 'nnan'/'ninf': the divergence checks rely on NaN propagating
 FASTMATH = {'nsz', 'arcp', 'contract', 'afn', 'reassoc'}
@@ -148,12 +148,17 @@ class WCSPHStep(TimeStep):
         self.speed_limit = self.c0
         self.speed_limit_reason = (f"exceeds the sound speed c0={self.c0:.3g} m/s (the weakly "
                                    f"compressible model broke down)")
-        self._close = summation_step if self._summation else continuity_step
+        self._kick = CompiledCall(kick_drift)
+        self._close = CompiledCall(summation_step if self._summation else continuity_step)
+        sa = sim.scheme_arrays()
+        # the arrays are updated in place (never reallocated), so the tuples are built once
+        self._fluid = Fluid(sa.x, sa.v, sa.rho, sa.p, self.a, self.drho, self.inv_rho,
+                            self.pr2, self.wall_power)
+        self._x_ref = sa.x_ref
 
     def fluid(self):
-        sa = self.sim.scheme_arrays()
-        return Fluid(sa.x, sa.v, sa.rho, sa.p, self.a, self.drho, self.inv_rho, self.pr2,
-                     self.wall_power)
+        """The ``Fluid`` tuple the passes take."""
+        return self._fluid
 
     def initial_density(self, p_hydrostatic):
         st = self.settings
@@ -180,9 +185,8 @@ class WCSPHStep(TimeStep):
 
     def step(self, dt):
         s = self.sim
-        fl = self.fluid()
-        disp = kick_drift(fl, s.scheme_arrays().x_ref, s.walls.planes, self.params, dt, s.dim,
-                          self.stats)
+        fl = self._fluid
+        disp = self._kick(fl, self._x_ref, s.walls.planes, self.params, dt, s.dim, self.stats)
         if s.lists_stale(disp):
             s.rebuild_neighbours()
         self._close(fl, s.neighbours, s.kernel, s.walls, self.params, s.domain, dt, s.dim,
