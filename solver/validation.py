@@ -63,20 +63,47 @@ def biesel(paddle="piston", period=1.0, depth=0.3, dx=None, dim=2, physics=None,
 
 
 def standing_wave(depth=0.5, length=1.0, amplitude=0.02, dx=None, dim=2, physics=None,
-                  scheme=None):
-    """Mode-1 sloshing period against the dispersion relation."""
-    sc = scenes.standing_wave(dim=dim, dx=dx, depth=depth, length=length, amplitude=amplitude,
-                              physics=physics, scheme=scheme,
-                              width=max(4 * (dx or depth / 20), 0.05))
+                  scheme=None, start="settled", settle=1.0, n_periods=3.2, width=None):
+    """Mode-1 sloshing period against the dispersion relation.
+
+    ``start="settled"`` (default): the still tank settles for ``settle`` s, then the mode's
+    linear velocity field is imposed (``theory.standing_mode_velocity``; the surface is flat
+    and rises to ``amplitude``). ``start="surface"``: the cosine surface of the scene builder
+    on the initial, unsettled lattice -- at coarse resolution its amplitude is a fraction of
+    dx, and the lattice's own settling then swamps the mode (37 % period error at d/10 with
+    a = 0.4 dx). ``width``: the 3-D tank's width (default 4 dx, at least 5 cm)."""
+    if start not in ("settled", "surface"):
+        raise ValueError(f"start must be 'settled' or 'surface', got {start!r}")
+    width = max(4 * (dx or depth / 20), 0.05) if width is None else width    # 3-D only
     T = theory.standing_wave_period(length, depth)
-    sim, t0, n0 = _start(sc)
+    if start == "surface":
+        sc = scenes.standing_wave(dim=dim, dx=dx, depth=depth, length=length,
+                                  amplitude=amplitude, physics=physics, scheme=scheme,
+                                  width=width)
+        sim, t0, n0 = _start(sc)
+    else:
+        sc = scenes.hydrostatic_tank(dim=dim, dx=dx if dx is not None else depth / 20,
+                                     depth=depth, length=length, width=width, physics=physics,
+                                     scheme=scheme)
+        sim = Simulation(sc)
+        sim.advance(settle)
+        x = sim.state.x
+        u, w = theory.standing_mode_velocity(x[:, 0], x[:, -1], 1, amplitude, length, depth,
+                                             sc.physics.g)
+        v = np.zeros_like(x)
+        v[:, 0], v[:, -1] = u, w
+        sim.set_velocity(v)
+        t0, n0 = time.perf_counter(), sim.n_steps
+    level = sim.probe(0.0)
+    t_start = sim.time
     t, eta = [], []
-    while sim.time < 3.2 * T:
+    while sim.time < t_start + n_periods * T:
         sim.advance(T / 50)
         t.append(sim.time)
-        eta.append(sim.probe(0.0) - depth)
+        eta.append(sim.probe(0.0) - level)
     Tm = dominant_period(t, eta)
-    return {"error": abs(Tm / T - 1), "value": Tm, "reference": T, **_cost(sim, t0, n0)}
+    return {"error": abs(Tm / T - 1), "value": Tm, "reference": T, "a_over_dx": amplitude / sc.dx,
+            **_cost(sim, t0, n0)}
 
 
 def dam_break(dx=None, dim=2, physics=None, scheme=None, shift=0.175):
@@ -123,6 +150,49 @@ def hydrostatic(depth=0.3, length=0.6, dx=None, dim=2, physics=None, scheme=None
     p_floor = float(np.mean(fits, axis=0)[1])
     ref = sc.physics.rho0 * sc.physics.g * depth
     return {"error": abs(p_floor / ref - 1), "value": p_floor, "reference": ref, **_cost(sim, t0, n0)}
+
+
+def wave_decay(paddle="piston", period=1.0, depth=0.3, dx=None, physics=None, scheme=None,
+               height_over_depth=0.1, n_wavelengths=8.0, x0_depths=3.0, probe_half_width=None):
+    """Regular waves down a long flume: the height at probes every half wavelength from
+    ``x0_depths`` depths out to ``n_wavelengths`` wavelengths beyond, against its value at the
+    first probe and against Biesel.
+
+    The flume is the probe span plus one wavelength of absorbing zone; each probe's height is
+    the first harmonic over three periods once the wave train has arrived there (front at the
+    group velocity, plus two periods). Returns ``error`` (the height lost per wavelength, a
+    fraction, from a least-squares fit of log H against x / L), ``decay_per_wavelength``,
+    ``loss_over`` (1 - H at the last probe / H at the first), ``first_vs_biesel`` (H at the
+    first probe over Biesel's, minus 1), the probe positions ``x`` (m) and heights ``H`` (m),
+    and the cost (``_cost``)."""
+    dx = depth / 10 if dx is None else dx
+    lam = theory.wavelength(period, depth)
+    cg = theory.group_velocity(period, depth)
+    S = theory.stroke_for_height(paddle, height_over_depth * depth, period, depth)
+    x0 = x0_depths * depth
+    xs = x0 + 0.5 * lam * np.arange(int(round(2 * n_wavelengths)) + 1)
+    length = xs[-1] + 0.5 * lam + lam
+    sc = scenes.wave_machine(dim=2, dx=dx, depth=depth, length=length, paddle=paddle,
+                             period=period, stroke=S, absorber=True, absorber_length=lam,
+                             probes=tuple(xs), physics=physics, scheme=scheme)
+    sim, t0, n0 = _start(sc)
+    ramp = next(p for p in sc.planes if p.name == "paddle").motion.ramp
+    t_on = xs / cg + 2 * period + ramp          # each probe's window start
+    t_end = float(t_on[-1] + 3 * period)
+    ts, etas = [], []
+    while sim.time < t_end:
+        sim.advance(period / 20)
+        ts.append(sim.time)
+        etas.append([sim.probe(x, probe_half_width) for x in xs])
+    etas = np.array(etas)
+    H = np.array([wave_height(ts, etas[:, k], period, t_on[k], t_on[k] + 3 * period)
+                  for k in range(len(xs))])
+    slope = np.polyfit((xs - xs[0]) / lam, np.log(H / H[0]), 1)[0]
+    decay = 1.0 - math.exp(slope)
+    return {"error": decay, "decay_per_wavelength": decay, "loss_over": 1.0 - H[-1] / H[0],
+            "first_vs_biesel": H[0] / sc.meta["biesel_height"] - 1.0, "x": xs, "H": H,
+            "wavelength": lam, "kd": sc.meta["kd"], "value": H[-1], "reference": H[0],
+            **_cost(sim, t0, n0)}
 
 
 CASES = {"piston": lambda **k: biesel("piston", **k), "flap": lambda **k: biesel("flap", **k),

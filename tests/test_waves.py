@@ -19,6 +19,15 @@ def test_standing_wave_period():
     assert dominant_period(t, eta) == pytest.approx(T, rel=0.02)
 
 
+def test_standing_wave_period_coarse_settled_start():
+    """At d/10 the mode-1 period from a settled tank given the mode's velocity field is within
+    3 % of the dispersion relation (+2.3 % measured); the cosine surface imposed on the
+    unsettled lattice, a = 0.4 dx, gave -23 % (the lattice's own settling swamps the mode)."""
+    r = validation.standing_wave(dx=0.05, dim=2)
+    assert r["a_over_dx"] == pytest.approx(0.4)
+    assert r["error"] < 0.03, r
+
+
 def flume_height(paddle, period, d, dx, stroke_height_ratio=0.08, n_periods=7, probe_depths=3.0):
     """Run a sine flume (solver.validation.biesel); return (measured H at the probe, Biesel H)."""
     r = validation.biesel(paddle, period=period, depth=d, dx=dx,

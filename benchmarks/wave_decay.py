@@ -1,0 +1,92 @@
+"""Wave propagation down a long flume: how much height regular waves lose per wavelength, and
+which part of the scheme takes it (issue 11's first step: the causes before a remedy).
+
+    python benchmarks/wave_decay.py [--quick] [--only NAME ...] [--out benchmarks/results]
+
+Runs ``solver.validation.wave_decay`` (probes every half wavelength from 3 depths out to 8
+wavelengths beyond; d = 0.3 m, H = 0.1 d) for the environments' presets, piston and flap at
+T = 1.0 s (kd 1.37) and 1.5 s (kd 0.80), and a set of *controlled runs* around the fast preset
+(d/10, c0 = 5 sqrt(g d), alpha = 0.05), each changing one thing: the artificial viscosity, the
+density diffusion, the sound speed, the Courant number, the kernel support (neighbours), the
+resolution, and the probe's width (the measurement itself). Prints one line per run and
+writes wave_decay.{csv,md}.
+"""
+import argparse
+import csv
+import os
+import time
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+
+FAST = {"c0_factor": 5.0, "cfl": 0.4, "alpha": 0.05}
+ACCURATE = {"c0_factor": 10.0, "cfl": 0.4, "alpha": 0.02}
+
+
+def runs(quick):
+    d = 0.3
+    out = [("fast preset", "piston", 1.0, d / 10, FAST, {}),
+           ("fast preset", "flap", 1.0, d / 10, FAST, {})]
+    if not quick:
+        out += [("fast preset", "piston", 1.5, d / 10, FAST, {}),
+                ("fast preset", "flap", 1.5, d / 10, FAST, {})]
+    # controlled runs around the fast preset, piston, T = 1 s: one change each
+    ctl = [("alpha=0.02", dict(FAST, alpha=0.02)), ("alpha=0.005", dict(FAST, alpha=0.005)),
+           ("delta=0.02", dict(FAST, delta=0.02)),
+           ("c0=10 sqrt(gd)", dict(FAST, c0_factor=10.0)), ("cfl=0.2", dict(FAST, cfl=0.2)),
+           ("support=4 dx", dict(FAST, support=4.0))]
+    if quick:
+        ctl = ctl[:2]
+    for name, sch in ctl:
+        out.append((name, "piston", 1.0, d / 10, sch, {}))
+    out.append(("probe half-width 1 dx", "piston", 1.0, d / 10, FAST, {"probe_half_width": d / 10}))
+    if not quick:
+        out += [("d/20, fast scheme settings", "piston", 1.0, d / 20, FAST, {}),
+                ("accurate preset (d/30)", "piston", 1.0, d / 30, ACCURATE, {})]
+    return out
+
+
+def main(argv=None):
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--quick", action="store_true")
+    p.add_argument("--only", nargs="*", default=None, help="run names to run (substring match)")
+    p.add_argument("--out", default=os.path.join(HERE, "results"))
+    a = p.parse_args(argv)
+    from solver.validation import wave_decay
+    rows = []
+    t_all = time.perf_counter()
+    for name, paddle, T, dx, scheme, extra in runs(a.quick):
+        if a.only and not any(o in name for o in a.only):
+            continue
+        r = wave_decay(paddle=paddle, period=T, dx=dx, scheme=scheme, **extra)
+        row = {"run": name, "paddle": paddle, "period_s": T, "kd": round(r["kd"], 3),
+               "d_over_dx": round(0.3 / dx), "decay_per_wavelength": r["decay_per_wavelength"],
+               "loss_over_8_wavelengths": r["loss_over"], "first_vs_biesel": r["first_vs_biesel"],
+               "n": r["n"], "wall_s": r["wall_s"], "wall_per_sim_s": r["wall_per_sim_s"],
+               "H_mm": " ".join(f"{1e3 * h:.2f}" for h in r["H"])}
+        rows.append(row)
+        print(f"{name:28s} {paddle:6s} T={T:.1f} s d/{row['d_over_dx']}: "
+              f"{100 * r['decay_per_wavelength']:5.2f} % per wavelength, "
+              f"{100 * r['loss_over']:5.1f} % over 8, at 3 d {100 * r['first_vs_biesel']:+5.1f} % vs Biesel "
+              f"({r['n']} particles, {r['wall_per_sim_s']:.2f} wall s per sim s)", flush=True)
+    if not rows:
+        return
+    os.makedirs(a.out, exist_ok=True)
+    tag = "wave_decay_quick" if a.quick else "wave_decay"
+    with open(os.path.join(a.out, f"{tag}.csv"), "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=list(rows[0]))
+        w.writeheader()
+        w.writerows(rows)
+    with open(os.path.join(a.out, f"{tag}.md"), "w") as f:
+        f.write(f"Command: `python benchmarks/wave_decay.py{' --quick' if a.quick else ''}` "
+                f"({time.perf_counter() - t_all:.0f} s). d = 0.3 m, H = 0.1 d, probes every half "
+                f"wavelength from 3 d out to 8 wavelengths beyond.\n\n")
+        f.write("| run | paddle | T (s) | kd | d/dx | height lost per wavelength | over 8 wavelengths | H at 3 d vs Biesel | particles | wall s / sim s |\n")
+        f.write("|---|---|---|---|---|---|---|---|---|---|\n")
+        for r in rows:
+            f.write(f"| {r['run']} | {r['paddle']} | {r['period_s']} | {r['kd']} | {r['d_over_dx']} | "
+                    f"{100 * r['decay_per_wavelength']:.2f} % | {100 * r['loss_over_8_wavelengths']:.1f} % | "
+                    f"{100 * r['first_vs_biesel']:+.1f} % | {r['n']} | {r['wall_per_sim_s']:.2f} |\n")
+
+
+if __name__ == "__main__":
+    main()
