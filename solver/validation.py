@@ -247,81 +247,89 @@ def stability(sim, duration, chunks=20, command=None):
 
 
 # ---------------------------------------------------------------- hard cases (stability)
-def _bang_bang():
+# each builder takes the scheme settings to run with (None: the scene's default) and returns
+# (simulation, command or None)
+def _bang_bang(scheme=None):
     sc = scenes.wave_machine(dim=2, dx=0.3 / 10, length=2.0, motion="commanded",
-                             stroke=0.1, max_speed=0.3, max_accel=3.0)
+                             stroke=0.1, max_speed=0.3, max_accel=3.0, scheme=scheme)
     rng = np.random.default_rng(0)
     return Simulation(sc), lambda s, k: s.command_wall(float(rng.choice([-1, 1])) * 0.3, 0.05)
 
 
-def _instant_start():
+def _instant_start(scheme=None):
     """A velocity step: the piston jumps from rest to 0.3 m/s."""
     from dataclasses import replace
 
     from .motion import Prescribed
-    sc = scenes.wave_machine(dim=2, dx=0.3 / 10, length=2.0)
+    sc = scenes.wave_machine(dim=2, dx=0.3 / 10, length=2.0, scheme=scheme)
     mot = Prescribed(lambda t: 0.3 * max(t, 0.0), velocity=lambda t: 0.3 if t > 0 else 0.0,
                      speed_bound=0.3, offset_bound=0.3)
     planes = tuple(replace(p, motion=mot) if p.name == "paddle" else p for p in sc.planes)
     return Simulation(replace(sc, planes=planes, tank_lo=(-0.05, 0.0))), None
 
 
-def _flap_large_angle():
+def _flap_large_angle(scheme=None):
     sc = scenes.wave_machine(dim=2, dx=0.3 / 10, length=2.0, paddle="flap", stroke=0.3,
-                             period=1.5)            # +-26.6 degrees at the still-water level
+                             period=1.5, scheme=scheme)   # +-26.6 degrees at the still-water level
     return Simulation(sc), None
 
 
-def _steep_waves():
+def _steep_waves(scheme=None):
     T, d = 1.0, 0.3
     S = theory.stroke_for_height("piston", 0.8 * theory.breaking_height(T, d), T, d)
-    return Simulation(scenes.wave_machine(dim=2, dx=d / 12, length=3.0, period=T, stroke=S)), None
+    return Simulation(scenes.wave_machine(dim=2, dx=d / 12, length=3.0, period=T, stroke=S,
+                                          scheme=scheme)), None
 
 
-def _still_tank():
-    sim = Simulation(scenes.hydrostatic_tank(dim=2, depth=0.3, length=0.6))   # dx = d/30
-    sim.advance(2.0)          # settle the start lattice; the run then measures drift
+def _still_tank(scheme=None):
+    sim = Simulation(scenes.hydrostatic_tank(dim=2, depth=0.3, length=0.6, scheme=scheme))
+    sim.advance(2.0)          # settle the start lattice (dx = d/30); the run measures drift
     return sim, None
 
 
-def _dam_break_3d_corner():
+def _dam_break_3d_corner(scheme=None):
     a = scenes.MARTIN_MOYCE_A
     sc = scenes.dam_break(dim=3, dx=a / 6, column_width=a, column_height=2 * a,
-                          tank_length=8 * a, tank_height=4 * a, width=4 * a)
+                          tank_length=8 * a, tank_height=4 * a, width=4 * a, scheme=scheme)
     return Simulation(sc), None
 
 
+def _scene_only(builder, **kw):
+    return lambda scheme=None: (Simulation(builder(scheme=scheme, **kw)), None)
+
+
 HARD_CASES = {
-    # name: (build() -> (sim, command or None), short s (tests), long s (benchmarks),
+    # name: (build(scheme) -> (sim, command or None), short s (tests), long s (benchmarks),
     #        control/chunk interval s, density-error bound, speed bound (m/s) or None)
     "bang_bang_wall": (_bang_bang, 3.0, 60.0, 0.05, 0.05, None),
     "wall_starts_instantly": (_instant_start, 0.8, 1.0, 0.05, 0.05, None),
     "flap_large_angle": (_flap_large_angle, 3.0, 30.0, 0.15, 0.05, None),
     "steep_waves": (_steep_waves, 4.0, 30.0, 0.2, 0.05, None),
-    "dam_break_far_wall": (lambda: (Simulation(scenes.dam_break(dim=2, dx=scenes.MARTIN_MOYCE_A / 12)),
-                                    None),
+    "dam_break_far_wall": (_scene_only(scenes.dam_break, dim=2, dx=scenes.MARTIN_MOYCE_A / 12),
                            1.0, 5.0, 0.05, 0.10, None),
-    "double_dam_break": (lambda: (Simulation(scenes.double_dam_break(dim=2, dx=0.2 / 10)), None),
+    "double_dam_break": (_scene_only(scenes.double_dam_break, dim=2, dx=0.2 / 10),
                          1.0, 5.0, 0.05, 0.10, None),
-    "very_coarse_flume": (lambda: (Simulation(scenes.wave_machine(dim=2, dx=0.3 / 8, length=2.0)),
-                                   None), 3.0, 60.0, 0.15, 0.05, None),
-    "dam_break_3d": (lambda: (Simulation(scenes.dam_break(
-        dim=3, dx=0.04, column_width=0.2, column_height=0.4, tank_length=0.6, tank_height=0.5,
-        width=0.3)), None), 0.4, 3.0, 0.05, 0.10, None),
-    # diverged at t = 0.32 s at a/dx = 10 before wall tension was bounded (physics.forces)
+    "very_coarse_flume": (_scene_only(scenes.wave_machine, dim=2, dx=0.3 / 8, length=2.0),
+                          3.0, 60.0, 0.15, 0.05, None),
+    "dam_break_3d": (_scene_only(scenes.dam_break, dim=3, dx=0.04, column_width=0.2,
+                                 column_height=0.4, tank_length=0.6, tank_height=0.5, width=0.3),
+                     0.4, 3.0, 0.05, 0.10, None),
+    # diverged at t = 0.32 s at a/dx = 10 before wall tension was bounded (eos.tension_floor)
     "dam_break_3d_corner_impact": (_dam_break_3d_corner, 0.5, 3.0, 0.05, 0.10, None),
     # 1 % of sqrt(g d): the hydrostatic acceptance bound, held for a minute
     "still_tank": (_still_tank, 1.0, 60.0, 1.0, 0.01, 0.01 * math.sqrt(9.81 * 0.3)),
 }
 
 
-def hard_case(name, long=False):
-    """Run one of ``HARD_CASES`` (short or long) through ``stability``; adds ``bounds``."""
+def hard_case(name, long=False, scheme=None):
+    """Run one of ``HARD_CASES`` (short or long) through ``stability``, with the scene's
+    scheme settings overridden by ``scheme`` (a dict or settings, as the builders take);
+    adds the bounds."""
     if name not in HARD_CASES:
         raise ValueError(f"hard case must be one of {sorted(HARD_CASES)}, got {name!r}")
     build, short_s, long_s, chunk_s, rho_bound, speed_bound = HARD_CASES[name]
     duration = long_s if long else short_s
-    sim, command = build()
+    sim, command = build(scheme)
     r = stability(sim, duration, chunks=max(1, int(round(duration / chunk_s))), command=command)
     r["rho_bound"], r["speed_bound"] = rho_bound, speed_bound
     return r

@@ -6,13 +6,22 @@ import pytest
 from solver import scenes, validation
 
 
-@pytest.mark.parametrize("name", sorted(validation.HARD_CASES))
-def test_hard_case(name):
+# the limited Riemann dissipation (WCSPH(dissipation="riemann")) on every hard case but the
+# still tank: its quadratic damping leaves the settling currents at 0.055 m/s, three times the
+# 1 % sqrt(g d) bound (docs/results.md, "Why waves decay at the fast preset")
+RIEMANN = {"dissipation": "riemann"}
+CASES = ([(name, None) for name in sorted(validation.HARD_CASES)]
+         + [(name, RIEMANN) for name in sorted(validation.HARD_CASES) if name != "still_tank"])
+
+
+@pytest.mark.parametrize("name,scheme", CASES,
+                         ids=[f"{n}-{'riemann' if s else 'artificial'}" for n, s in CASES])
+def test_hard_case(name, scheme):
     """Short versions of solver.validation.HARD_CASES (benchmarks/stability.py runs the long
     ones): bang-bang wall at its limits, a velocity step, a flap at +-27 degrees, waves at 0.8x
     breaking, dam breaks into the far wall (2-D, 3-D, a 3-D corner column), two columns
     colliding, dx = d/8, and a still tank."""
-    r = validation.hard_case(name)
+    r = validation.hard_case(name, scheme=scheme)
     assert r["finite"] and r["outside"] == 0, r
     assert r["energy_gain"] <= 0.01, r            # 1 % of m N g H_tank beyond the walls' work
     # compression of the bulk; detached spray (> 5 % below rho0, a few particles at most)

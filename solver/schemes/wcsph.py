@@ -62,7 +62,8 @@ WALL_ALPHA_MIN = 0.02   # the walls' artificial viscosity is at least this (damp
 Fluid = namedtuple("Fluid", "x v rho p a drho inv_rho pr2 wall_power")
 # the scheme's constants as the passes read them (SI units)
 Params = namedtuple("Params", "h mass rho0 g c0 gamma eos alpha nu delta wall_alpha p_min "
-                              "c_R s_min")
+                              "c_R s_min riemann_eta")
+DISSIPATIONS = ("artificial", "riemann")
 
 
 @dataclass(frozen=True)
@@ -87,6 +88,15 @@ class WCSPH(SchemeSettings):
     density : str
         "continuity" (the density advanced from drho/dt, default) or "summation" (the source
         paper's eq. 5, with the walls' missing kernel volume filled in; no tension).
+    dissipation : str
+        The pairs' numerical dissipation: "artificial" (Monaghan's artificial viscosity,
+        ``alpha``; default) or "riemann": the dissipative part of a linearised Riemann
+        solver's interface pressure with the dissipation limiter of Zhang, Hu & Adams (2017),
+        Pi_ij = 2 beta dU / (rho_i + rho_j), dU = max(-v_ij . r_ij / r, 0),
+        beta = min(``riemann_eta`` dU, c0): quadratic in dU where the flow is smooth (waves),
+        as strong as the unlimited solver in impacts. The walls keep ``alpha``.
+    riemann_eta : float
+        The limiter's slope eta (Zhang et al.: 3), 0.1-100.
     """
     c0: float = None
     c0_factor: float = 10.0
@@ -95,6 +105,8 @@ class WCSPH(SchemeSettings):
     alpha: float = 0.02
     delta: float = 0.1
     density: str = "continuity"
+    dissipation: str = "artificial"
+    riemann_eta: float = 3.0
 
     name = "wcsph"
 
@@ -108,6 +120,8 @@ class WCSPH(SchemeSettings):
         check_range("alpha", self.alpha, 0, 2)
         check_range("delta", self.delta, 0, 1)
         check_choice("density", self.density, ("continuity", "summation"))
+        check_choice("dissipation", self.dissipation, DISSIPATIONS)
+        check_range("riemann_eta", self.riemann_eta, 0.1, 100)
 
     def sound_speed(self, scene):
         """c0 (m/s) for ``scene``."""
@@ -144,7 +158,8 @@ class WCSPHStep(TimeStep):
         self.params = Params(sc.h, sim.mass, ph.rho0, ph.g, self.c0, settings.gamma, self._eos,
                              settings.alpha, ph.nu, settings.delta,
                              max(settings.alpha, WALL_ALPHA_MIN), p_min, settings.c_R,
-                             sim.s_min)
+                             sim.s_min,
+                             settings.riemann_eta if settings.dissipation == "riemann" else 0.0)
         self.speed_limit = self.c0
         self.speed_limit_reason = (f"exceeds the sound speed c0={self.c0:.3g} m/s (the weakly "
                                    f"compressible model broke down)")
@@ -364,6 +379,8 @@ def force_pass(fl, nb, kern, walls, prm, dim):
     nu = prm.nu
     g = prm.g
     av = 2.0 * alpha * c0 * hs     # Pi_ij = -av vr / ((r^2 + eps) (rho_i + rho_j)) for vr < 0
+    eta_r = prm.riemann_eta        # > 0: the limited Riemann dissipation instead (loop-invariant)
+    r_min = 1e-9 * H
     visc_w = prm.wall_alpha * c0 * hs * hs * 2.0
     zi = dim - 1
     for colour in range(2):
@@ -395,9 +412,14 @@ def force_pass(fl, nb, kern, walls, prm, dim):
                     v1 = vi1 - v[j, 1]
                     v2 = (vi2 - v[j, 2]) if dim == 3 else 0.0
                     vr = v0 * r0 + v1 * r1 + v2 * r2
-                    # artificial viscosity for approaching pairs only, branch-free: about
-                    # half the pairs approach, in no order a branch predictor could learn
-                    coef = pi_r2 + pr2[j] - av * min(vr, 0.0) / ((rr + eps) * (rhoi + rho[j]))
+                    if eta_r > 0.0:
+                        # limited Riemann dissipation: 2 min(eta dU, c0) dU / (rho_i + rho_j)
+                        du = -min(vr, 0.0) / max(r, r_min)
+                        coef = pi_r2 + pr2[j] + 2.0 * min(eta_r * du, c0) * du / (rhoi + rho[j])
+                    else:
+                        # artificial viscosity for approaching pairs only, branch-free: about
+                        # half the pairs approach, in no order a branch predictor could learn
+                        coef = pi_r2 + pr2[j] - av * min(vr, 0.0) / ((rr + eps) * (rhoi + rho[j]))
                     # a_i -= m coef grad_i W = + m coef f r_ij; a_j gets the opposite
                     sc = m * coef * f
                     ax += sc * r0
