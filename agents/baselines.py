@@ -121,5 +121,5 @@ BASELINES = {"biesel_sine": BieselSine, "linear_absorber": LinearAbsorber, "zero
 def make_baseline(name, env):
     """The scripted policy ``name`` (a key of BASELINES) for ``env``."""
     if name not in BASELINES:
-        raise ValueError(f"base must be one of {sorted(BASELINES)}, got {name!r}")
+        raise ValueError(f"baseline (base) must be one of {sorted(BASELINES)}, got {name!r}")
     return BASELINES[name](env)

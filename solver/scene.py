@@ -202,6 +202,7 @@ class Scene:
 
     def with_physics(self, **changes):
         """A copy with some Physics fields changed (validated)."""
+        check_keys("physics", changes, [f.name for f in fields(Physics)])
         return replace(self, physics=replace(self.physics, **changes))
 
     def with_scheme(self, **changes):

@@ -421,6 +421,10 @@ class Simulation:
         with np.load(path, allow_pickle=False) as f:
             meta = pickle.loads(f["blob"].tobytes())
             snap = meta["snap"]
+            if not hasattr(meta["scene"], "scheme"):
+                raise ValueError(f"{path} was saved by an sph-gym before the scheme seam (its "
+                                 f"scene has no scheme): it cannot be continued; run the scene "
+                                 f"again to save a new file")
             sim = cls(meta["scene"], threads=threads)
             snap.update({k: f[k] for k in sim._array_keys() + cls._LISTS})
         sim.restore(snap)

@@ -91,6 +91,10 @@ def test_bad_actions_and_config():
             gym.make("sph_gym/WaveMachine-v0", **kw)
     with pytest.raises(ValueError, match="disturbance"):
         gym.make("sph_gym/WaveAbsorb-v0", disturbance="tsunami")
+    from sph_gym.envs.flume import FlumeEnv
+    for far in ((0.02, 1.0, 5.0), (0.02,), 3):
+        with pytest.raises(ValueError, match="far_paddle"):
+            FlumeEnv(far_paddle=far)
 
 
 def test_dt_truncation_and_info():

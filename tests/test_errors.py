@@ -119,3 +119,30 @@ def test_commanded_limits():
     assert max(np.abs(xs)) <= 0.05 + 1e-12     # it braked to stop inside the stroke
     with pytest.raises(ValueError, match="finite"):
         m.command(float("nan"), 0.05)
+
+
+def test_with_physics_and_with_scheme_refuse_unknown_settings():
+    sc = scenes.hydrostatic_tank(dx=0.05)
+    with pytest.raises(ValueError, match="physics has no setting 'alpha'"):
+        sc.with_physics(alpha=0.1)
+    with pytest.raises(ValueError, match="no setting 'rho0'"):
+        sc.with_scheme(rho0=1.0)
+    assert sc.with_scheme(alpha=0.1).scheme.alpha == 0.1
+    assert sc.with_physics(rho0=1025.0).physics.rho0 == 1025.0
+
+
+def test_loading_a_file_from_before_the_scheme_seam_says_so(tmp_path):
+    """A file saved before scenes had a scheme cannot be continued: a clear error, not an
+    AttributeError from deep inside."""
+    import pickle
+    sim = Simulation(scenes.hydrostatic_tank(dx=0.05))
+    path = tmp_path / "old.npz"
+    sim.save(path)
+    with np.load(path) as f:
+        data = {k: f[k] for k in f.files}
+    meta = pickle.loads(data["blob"].tobytes())
+    object.__delattr__(meta["scene"], "scheme")       # what an 89119c9 scene unpickles as
+    data["blob"] = np.frombuffer(pickle.dumps(meta), dtype=np.uint8)
+    np.savez(path, **data)
+    with pytest.raises(ValueError, match="before the scheme seam"):
+        Simulation.load(path)

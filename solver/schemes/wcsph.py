@@ -457,7 +457,6 @@ def summation_pass(fl, nb, kern, walls, prm, dim):
     """rho_i = sum_j m W_ij + rho0 Gam (the source paper's eq. 5 with the walls' missing
     kernel volume filled in)."""
     x = fl.x
-    v = fl.v
     rho_out = fl.rho
     nbr = nb.nbr
     nnbr = nb.nnbr

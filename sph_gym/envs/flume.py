@@ -54,6 +54,13 @@ class FlumeEnv(gym.Env):
         if threads is not None:
             check_int("threads", threads, 1)
         check_int("render_width", render_width, 64, 4096)
+        if far_paddle is not None:
+            try:
+                ok = len(far_paddle) == 2
+            except TypeError:
+                ok = False
+            if not ok:
+                raise ValueError(f"far_paddle must be (stroke m, period s), got {far_paddle!r}")
         self.render_mode = render_mode
         self._render_width = render_width
         pre = PRESETS[preset]
