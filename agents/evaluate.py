@@ -2,7 +2,8 @@
 
     python -m agents.evaluate --model PATH [--episodes N] [--seed S] [--out DIR] [--no-video]
 
-Reads config.json (and vecnormalize.pkl, if any) beside the model (and wraps the model's env
+The model is an SB3 .zip (agents.train) or an RLlib checkpoint folder (agents.rllib: its
+deterministic action). Reads config.json (and vecnormalize.pkl, if any) beside the model (and wraps the model's env
 as training did, e.g. a residual on the linear absorber), runs N episodes of the
 model and of the baselines (WaveMachine: Biesel sine and zero action; WaveAbsorb: linear
 absorber and zero action) on seeds S..S+N-1, prints mean +- std returns, and writes a
@@ -21,7 +22,8 @@ from agents import require_sb3
 def parse(argv=None):
     p = argparse.ArgumentParser(prog="python -m agents.evaluate", description=__doc__,
                                 formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("--model", required=True)
+    p.add_argument("--model", required=True,
+                   help="an SB3 model .zip of agents.train, or agents.rllib's checkpoint folder")
     p.add_argument("--episodes", type=int, default=5)
     p.add_argument("--seed", type=int, default=1000)
     p.add_argument("--out", default=None, help="default: the model's folder")
@@ -29,6 +31,7 @@ def parse(argv=None):
     a = p.parse_args(argv)
     if a.episodes < 1:
         p.error("--episodes must be >= 1")
+    a.model = a.model.rstrip(os.sep) or os.sep       # a checkpoint folder given as DIR/
     if not os.path.exists(a.model):
         p.error(f"--model {a.model} does not exist")
     return a
@@ -68,9 +71,17 @@ def main(argv=None):
                          f"the algorithm and env")
     with open(cfg_path) as f:
         cfg = json.load(f)
-    Algo = algo_class(cfg["algo"])
-    model = Algo.load(args.model, device="cpu")
     vecnorm = None
+    if cfg.get("framework") == "rllib":       # a checkpoint folder of agents.rllib
+        from agents.cluster import require_ray
+        from agents.rllib import RLlibPolicy
+        require_ray()
+        try:
+            agent = RLlibPolicy(args.model)
+        except ValueError as e:
+            raise SystemExit(str(e))
+    else:
+        agent = ModelPolicy(algo_class(cfg["algo"]).load(args.model, device="cpu"))
     if cfg.get("normalize"):
         from agents.train import vecnormalize_candidates
         found = [p for p in vecnormalize_candidates(os.path.abspath(args.model)) if os.path.exists(p)]
@@ -81,6 +92,7 @@ def main(argv=None):
         with open(found[0], "rb") as f:
             vecnorm = pickle.load(f)
         vecnorm.training = False
+        agent.vecnorm = vecnorm
     out = args.out or folder
     os.makedirs(out, exist_ok=True)
     env_id = cfg["env"]
@@ -93,7 +105,7 @@ def main(argv=None):
     except ValueError as e:
         raise SystemExit(f"{cfg_path}: {e}")
     baselines = make_baselines(env_id, env)
-    policies = {f"{cfg['algo']}": ModelPolicy(model, vecnorm), **baselines}
+    policies = {f"{cfg['algo']}": agent, **baselines}
     if spec is not None:
         print(f"the model acts through {spec} (as in training); the baselines act directly")
     returns = {name: [] for name in policies}

@@ -4,10 +4,14 @@
 name (each a ``stable_baselines3`` class, imported when asked for).
 ``ENV_BASELINES``: for each environment id, the baselines (names in
 ``agents.baselines.BASELINES``) an agent is compared with; the first is the strongest.
+``RLLIB_ALGOS``: the RLlib algorithms ``agents.rllib`` knows.
 A new task adds one line here; a new algorithm one entry in ``ALGOS`` and a
-``hyperparams/<algo>.yml``.
+``hyperparams/<algo>.yml`` (for a sweep, a ``hyperparams/<algo>_space.yml``), or one in
+``RLLIB_ALGOS`` and a ``hyperparams/rllib_<algo>.yml``.
 """
 ALGOS = {"ppo": "PPO", "sac": "SAC", "td3": "TD3"}
+# RLlib's (new API stack), for agents.rllib: name -> config class in ray.rllib.algorithms
+RLLIB_ALGOS = {"ppo": "PPOConfig", "sac": "SACConfig"}
 
 ENV_BASELINES = {
     "sph_gym/WaveMachine-v0": ("biesel_sine", "zero"),

@@ -104,7 +104,10 @@ def make_env_id(env_id):
     return env_id if ":" in env_id else f"sph_gym:{env_id}"
 
 
-def main(argv=None):
+def main(argv=None, on_evaluation=None):
+    """Train as the command line says; ``on_evaluation(metrics)``, if given, is called after
+    every evaluation with {"timesteps", "eval_return", "best_eval_return"} (``agents.tune``
+    reports these to Ray Tune)."""
     args = parse(argv)
     require_sb3()
     import numpy as np
@@ -194,7 +197,7 @@ def main(argv=None):
                      eval_freq=max(args.eval_freq // n_envs, 1), best_model_save_path=out,
                      log_path=out, deterministic=True, verbose=0,
                      callback_on_new_best=_SaveVecNormalize(os.path.join(out, BEST_VECNORMALIZE))
-                     if normalize else None),
+                     if normalize else None, on_evaluation=on_evaluation),
         CheckpointCallback(save_freq=max(args.checkpoint_freq // n_envs, 1),
                            save_path=os.path.join(out, "checkpoints"), name_prefix="model",
                            save_vecnormalize=normalize),
@@ -272,7 +275,7 @@ def _WallClockLimit(seconds):
     return WallClockLimit()
 
 
-def _FixedSeedEval(seed, *args, **kwargs):
+def _FixedSeedEval(seed, *args, on_evaluation=None, **kwargs):
     from stable_baselines3.common.callbacks import EvalCallback
 
     class FixedSeedEval(EvalCallback):
@@ -281,9 +284,15 @@ def _FixedSeedEval(seed, *args, **kwargs):
         otherwise draw new disturbances and the best model be picked by luck)."""
 
         def _on_step(self):
-            if self.eval_freq > 0 and self.n_calls % self.eval_freq == 0:
+            evaluating = self.eval_freq > 0 and self.n_calls % self.eval_freq == 0
+            if evaluating:
                 self.eval_env.seed(seed)
-            return super()._on_step()
+            go_on = super()._on_step()
+            if evaluating and on_evaluation is not None:
+                on_evaluation({"timesteps": int(self.num_timesteps),
+                               "eval_return": float(self.last_mean_reward),
+                               "best_eval_return": float(self.best_mean_reward)})
+            return go_on
 
     return FixedSeedEval(*args, **kwargs)
 
