@@ -64,12 +64,12 @@ def init(address=None, num_cpus=None, numba_cache=None, runtime_env=None):
     Every worker of the job gets ``NUMBA_CACHE_DIR=numba_cache`` (node-local; see the module
     docstring); ``runtime_env`` is Ray's (e.g. ``{"working_dir": ".", "pip": [...]}`` for a
     cluster whose nodes lack sph-gym). Returns the cluster's CPU count."""
-    import ray
     if num_cpus is not None and (not isinstance(num_cpus, int) or num_cpus < 1):
         raise ValueError(f"num_cpus must be an integer >= 1, got {num_cpus!r}")
     if address is not None and num_cpus is not None:
         raise ValueError("num_cpus applies to a local Ray instance only: a cluster joined with "
                          "address has the CPUs its nodes were started with")
+    import ray
     env = dict(runtime_env or {})
     env_vars = dict(env.get("env_vars", {}))
     env_vars.setdefault(NUMBA_CACHE_ENV, numba_cache or default_numba_cache())
