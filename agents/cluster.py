@@ -24,6 +24,7 @@ Numba in a Ray worker, and why each setting:
 """
 import json
 import os
+import sys
 import tempfile
 
 NUMBA_CACHE_ENV = "NUMBA_CACHE_DIR"
@@ -59,8 +60,8 @@ def parse_runtime_env(text):
 
 
 def init(address=None, num_cpus=None, numba_cache=None, runtime_env=None):
-    """Start a local Ray instance (``address=None``: the embedded default, ``num_cpus`` cores)
-    or join a running cluster (``"auto"`` or ``"HOST:PORT"``, from ``ray start --head``).
+    """Start a local Ray instance (``address=None``: the embedded default, ``num_cpus`` cores,
+    on the loopback address only) or join a running cluster (``"auto"`` or ``"HOST:PORT"``, from ``ray start --head``).
     Every worker of the job gets ``NUMBA_CACHE_DIR=numba_cache`` (node-local; see the module
     docstring); ``runtime_env`` is Ray's (e.g. ``{"working_dir": ".", "pip": [...]}`` for a
     cluster whose nodes lack sph-gym). Returns the cluster's CPU count."""
@@ -69,6 +70,7 @@ def init(address=None, num_cpus=None, numba_cache=None, runtime_env=None):
     if address is not None and num_cpus is not None:
         raise ValueError("num_cpus applies to a local Ray instance only: a cluster joined with "
                          "address has the CPUs its nodes were started with")
+    _loopback_only(address is None)
     import ray
     env = dict(runtime_env or {})
     env_vars = dict(env.get("env_vars", {}))
@@ -76,9 +78,49 @@ def init(address=None, num_cpus=None, numba_cache=None, runtime_env=None):
     env["env_vars"] = env_vars
     if ray.is_initialized():
         ray.shutdown()
-    ray.init(address=address, num_cpus=num_cpus, runtime_env=env, include_dashboard=False,
-             configure_logging=True, logging_level="WARNING")
+    try:
+        ray.init(address=address, num_cpus=num_cpus, runtime_env=env, include_dashboard=False,
+                 configure_logging=True, logging_level="WARNING")
+    except ConnectionError as e:
+        if address is None:
+            raise
+        raise ConnectionError(
+            f"could not join the Ray cluster at address={address!r} ({e}). Is it running "
+            f"(`ray status` on its head)? A cluster with token authentication (Ray's default "
+            f"for `ray start --head`) needs RAY_AUTH_MODE=token here and its token in "
+            f"~/.ray/auth_token or RAY_AUTH_TOKEN.") from None
     return int(ray.cluster_resources().get("CPU", 0))
+
+
+LOOPBACK_ENV = "RAY_ENABLE_WINDOWS_OR_OSX_CLUSTER"
+
+
+def _loopback_only(local):
+    """A local Ray instance listens on 127.0.0.1 only; a driver joining a cluster uses the
+    address the environment gives it. On Linux Ray binds even a one-machine instance to the
+    machine's network address; with multi-node support off (Ray's ``ENABLE_RAY_CLUSTER``, read
+    from RAY_ENABLE_WINDOWS_OR_OSX_CLUSTER: the only switch Ray has for it) it uses the
+    loopback address. The variable is inherited by the processes Ray starts; the constant is
+    set too in case ray was imported before."""
+    global _saved_loopback
+    if local:
+        if _saved_loopback is _UNSET:
+            _saved_loopback = os.environ.get(LOOPBACK_ENV)
+        os.environ[LOOPBACK_ENV] = "0"
+    elif _saved_loopback is not _UNSET:         # undo a local init of this process
+        if _saved_loopback is None:
+            os.environ.pop(LOOPBACK_ENV, None)
+        else:
+            os.environ[LOOPBACK_ENV] = _saved_loopback
+        _saved_loopback = _UNSET
+    if "ray" in sys.modules:
+        from ray._private import ray_constants
+        ray_constants.ENABLE_RAY_CLUSTER = os.environ.get(LOOPBACK_ENV, "1").lower() not in (
+            "0", "false")
+
+
+_UNSET = object()
+_saved_loopback = _UNSET
 
 
 def worker_threads():

@@ -42,6 +42,8 @@ def test_workers_get_threads_from_their_cpus_and_share_one_node_cache(local_ray)
             return dict(cluster.worker_settings(), env_threads=env.unwrapped.numba_threads(),
                         first_call_s=first, second_build_first_call_s=again)
 
+    # a local instance listens on the loopback address only
+    assert {n["NodeManagerAddress"] for n in ray.nodes()} == {"127.0.0.1"}
     one = [Worker.options(num_cpus=1).remote() for _ in range(2)]
     got = ray.get([w.build.remote() for w in one])
     for s in got:
@@ -107,14 +109,24 @@ def test_tune_sweep_of_two_trials_writes_its_summary(tmp_path):
     assert yaml.safe_load(sets["n_steps"]) == 32
 
 
-def test_rllib_ppo_one_iteration_checkpoint_and_evaluation(tmp_path):
+RLLIB_SMALL = {
+    "ppo": ["training.train_batch_size_per_learner=40", "training.minibatch_size=20",
+            "training.num_epochs=1"],
+    "sac": ["training.num_steps_sampled_before_learning_starts=20",
+            "training.train_batch_size_per_learner=16",
+            "reporting.min_sample_timesteps_per_iteration=40"],
+}
+
+
+@pytest.mark.parametrize("algo", ["ppo", "sac"])
+def test_rllib_one_iteration_checkpoint_and_evaluation(algo, tmp_path):
     from agents import rllib
     out = tmp_path / "rl"
-    rc = rllib.main(["--algo", "ppo", "--env", ENV, "--num-env-runners", "1", "--timesteps",
-                     "40", "--set", "training.train_batch_size_per_learner=40",
-                     "--set", "training.minibatch_size=20", "--set", "training.num_epochs=1",
-                     "--env-kwargs", json.dumps(SHORT), "--num-cpus", "2", "--eval-episodes",
-                     "2", "--numba-cache", numba_cache(), "--out", str(out)])
+    sets = [a for s in RLLIB_SMALL[algo] for a in ("--set", s)]
+    rc = rllib.main(["--algo", algo, "--env", ENV, "--num-env-runners", "1", "--timesteps",
+                     "40", "--env-kwargs", json.dumps(SHORT), "--num-cpus", "2",
+                     "--eval-episodes", "2", "--numba-cache", numba_cache(), "--out", str(out)]
+                    + sets)
     assert rc == 0
     with open(out / "progress.csv") as f:
         progress = list(csv.DictReader(f))
@@ -126,14 +138,14 @@ def test_rllib_ppo_one_iteration_checkpoint_and_evaluation(tmp_path):
         ev = list(csv.DictReader(f))
     # the agent beside the env's baselines, on the same seeds as agents.evaluate's default
     assert {(r["policy"], int(r["seed"])) for r in ev} == {
-        (p, s) for p in ("ppo", "biesel_sine", "zero") for s in (1000, 1001)}
+        (p, s) for p in (algo, "biesel_sine", "zero") for s in (1000, 1001)}
     import gymnasium as gym
     import numpy as np
 
     import sph_gym  # noqa: F401
     from agents.wrappers import apply
     pol = rllib.RLlibPolicy(str(out / "checkpoint"))
-    env = apply(gym.make(ENV, **SHORT), cfg["env_wrapper"])
+    env = apply(gym.make(ENV, **SHORT), cfg["env_wrapper"])      # None for SAC: unwrapped
     obs, info = env.reset(seed=3)
     a = pol(obs, info)
     assert a.shape == (1,) and np.all(np.abs(a) <= 1.0)
