@@ -7,7 +7,8 @@ or a Ray cluster.
 
 Settings come from ``agents/hyperparams/rllib_<algo>.yml`` keyed by env id; each section
 (``env_runners``, ``training``, ``rl_module``, ``reporting``, ``learners``) goes to the
-AlgorithmConfig method of that name, ``env_wrapper`` wraps every env as in agents.train.
+AlgorithmConfig method of that name; ``env_wrapper`` wraps every env as in agents.train, and
+``zero_init_action`` (with ``log_std_init``) starts a residual policy at its base controller.
 The environment is registered with ``ray.tune.register_env`` (the Gymnasium registry does not
 reach Ray workers); each of the N env runners gets K CPUs and builds its env once with K Numba
 threads (``agents.cluster``). The learner runs in this process (one torch thread).
@@ -30,6 +31,8 @@ import time
 from agents.registry import RLLIB_ALGOS
 
 SECTIONS = ("env_runners", "training", "rl_module", "reporting", "learners")
+# settings of this script, not of an AlgorithmConfig method
+TOP_LEVEL = ("env_wrapper", "zero_init_action", "log_std_init")
 SET_BY_CLI = {"env_runners": ("num_env_runners", "num_cpus_per_env_runner")}
 
 
@@ -88,16 +91,21 @@ def load_settings(algo, env_id, overrides=()):
     s = {k: (dict(v) if isinstance(v, dict) and k in SECTIONS else v)
          for k, v in table[env_id].items()}
     for item in overrides:
-        if "=" not in item or "." not in item.split("=", 1)[0]:
-            raise ValueError(f"--set expects SECTION.KEY=VALUE, got {item!r}")
+        key = item.split("=", 1)[0]
+        if "=" in item and key in TOP_LEVEL:
+            s[key] = yaml.safe_load(item.split("=", 1)[1])
+            continue
+        if "=" not in item or "." not in key:
+            raise ValueError(f"--set expects SECTION.KEY=VALUE (or one of {TOP_LEVEL}=VALUE), "
+                             f"got {item!r}")
         key, value = item.split("=", 1)
         section, name = key.split(".", 1)
         s.setdefault(section, {})[name] = yaml.safe_load(value)
     for section, values in s.items():
-        if section == "env_wrapper":
+        if section in TOP_LEVEL:
             continue
         if section not in SECTIONS:
-            raise ValueError(f"settings section must be one of {SECTIONS} or env_wrapper, got "
+            raise ValueError(f"settings section must be one of {SECTIONS + TOP_LEVEL}, got "
                              f"{section!r}")
         for name in SET_BY_CLI.get(section, ()):
             if name in values:
@@ -165,6 +173,10 @@ def main(argv=None):
               "ray_version": __import__("ray").__version__}
     t0 = time.perf_counter()
     algo = cfg.build_algo()
+    if settings.get("zero_init_action"):
+        start_at_zero_action(algo, settings.get("log_std_init"))
+    elif settings.get("log_std_init") is not None:
+        raise SystemExit("log_std_init applies with zero_init_action: true only")
     build_s = time.perf_counter() - t0
     print(f"built RLlib {args.algo} with {args.num_env_runners} env runner(s) in {build_s:.1f} s "
           f"(env compile / cache load included)")
@@ -205,6 +217,33 @@ def main(argv=None):
         return evaluate.main(["--model", ckpt, "--episodes", str(args.eval_episodes),
                               "--seed", str(args.eval_seed), "--no-video"])
     return 0
+
+
+def start_at_zero_action(algo, log_std_init=None):
+    """Zero the policy head's last layer (its bias set to ``log_std_init`` on the log-std
+    half), in the learner and the env runners: the untrained deterministic action is 0, so
+    with a residual wrapper training starts exactly at the base controller, exploring with
+    std exp(log_std_init) -- the ``zero_init_action`` and ``log_std_init`` of ppo.yml."""
+    from ray.rllib.core import DEFAULT_MODULE_ID
+
+    def init(learner):
+        import torch
+        module = learner.module[DEFAULT_MODULE_ID]
+        head = getattr(module, "pi", None)
+        if head is None:
+            raise ValueError(f"zero_init_action: {type(module).__name__} has no policy head 'pi'")
+        last = [m for m in head.modules() if isinstance(m, torch.nn.Linear)][-1]
+        n = last.out_features // 2                 # [mean, log_std] per action dimension
+        with torch.no_grad():
+            last.weight.zero_()
+            last.bias.zero_()
+            if log_std_init is not None:
+                last.bias[n:] = float(log_std_init)
+        return n
+
+    algo.learner_group.foreach_learner(init)
+    algo.env_runner_group.sync_weights(from_worker_or_learner_group=algo.learner_group,
+                                       inference_only=True)
 
 
 class RLlibPolicy:

@@ -110,8 +110,9 @@ def test_tune_sweep_of_two_trials_writes_its_summary(tmp_path):
 
 
 RLLIB_SMALL = {
+    # learning rate 0: the zero-initialised residual policy stays exactly the Biesel sine
     "ppo": ["training.train_batch_size_per_learner=40", "training.minibatch_size=20",
-            "training.num_epochs=1"],
+            "training.num_epochs=1", "training.lr=0.0"],
     "sac": ["training.num_steps_sampled_before_learning_starts=20",
             "training.train_batch_size_per_learner=16",
             "reporting.min_sample_timesteps_per_iteration=40"],
@@ -139,6 +140,10 @@ def test_rllib_one_iteration_checkpoint_and_evaluation(algo, tmp_path):
     # the agent beside the env's baselines, on the same seeds as agents.evaluate's default
     assert {(r["policy"], int(r["seed"])) for r in ev} == {
         (p, s) for p in (algo, "biesel_sine", "zero") for s in (1000, 1001)}
+    if algo == "ppo":       # zero_init_action (rllib_ppo.yml) and lr 0: the agent is the base
+        by = {(r["policy"], r["seed"]): float(r["return"]) for r in ev}
+        for seed in ("1000", "1001"):
+            assert by[("ppo", seed)] == pytest.approx(by[("biesel_sine", seed)], abs=1e-4)
     import gymnasium as gym
     import numpy as np
 
