@@ -61,8 +61,8 @@ def parse_runtime_env(text):
 
 def init(address=None, num_cpus=None, numba_cache=None, runtime_env=None):
     """Start a local Ray instance (``address=None``: the embedded default, ``num_cpus`` cores,
-    on the loopback address only) or join a running cluster (``"auto"`` or ``"HOST:PORT"``, from ``ray start --head``).
-    Every worker of the job gets ``NUMBA_CACHE_DIR=numba_cache`` (node-local; see the module
+    on the loopback address only) or join a running cluster (``"auto"`` or ``"HOST:PORT"``,
+    from ``ray start --head``). Every worker of the job gets ``NUMBA_CACHE_DIR=numba_cache`` (node-local; see the module
     docstring); ``runtime_env`` is Ray's (e.g. ``{"working_dir": ".", "pip": [...]}`` for a
     cluster whose nodes lack sph-gym). Returns the cluster's CPU count."""
     if num_cpus is not None and (not isinstance(num_cpus, int) or num_cpus < 1):
@@ -70,12 +70,16 @@ def init(address=None, num_cpus=None, numba_cache=None, runtime_env=None):
     if address is not None and num_cpus is not None:
         raise ValueError("num_cpus applies to a local Ray instance only: a cluster joined with "
                          "address has the CPUs its nodes were started with")
-    _loopback_only(address is None)
-    import ray
     env = dict(runtime_env or {})
     env_vars = dict(env.get("env_vars", {}))
+    given = env_vars.get(NUMBA_CACHE_ENV)
+    if numba_cache and given and given != numba_cache:
+        raise ValueError(f"numba_cache ({numba_cache}) and runtime_env's env_vars "
+                         f"{NUMBA_CACHE_ENV} ({given}) disagree: give one")
     env_vars.setdefault(NUMBA_CACHE_ENV, numba_cache or default_numba_cache())
     env["env_vars"] = env_vars
+    _loopback_only(address is None)
+    import ray
     if ray.is_initialized():
         ray.shutdown()
     try:
@@ -175,6 +179,8 @@ def make_env(env_id, env_kwargs=None, env_wrapper=None, threads=None):
     share), under the node's build lock, wrapped by ``env_wrapper`` (an ``agents.wrappers``
     spec) if given. ``env_kwargs`` may not set ``threads`` itself (pass it here)."""
     import gymnasium as gym
+    import numpy as np
+
     import sph_gym  # noqa: F401  (registration, in a fresh worker)
     kw = dict(env_kwargs or {})
     if "threads" in kw:
@@ -184,6 +190,8 @@ def make_env(env_id, env_kwargs=None, env_wrapper=None, threads=None):
     with _BuildLock():
         env = gym.make(env_id, **kw)
         env.reset(seed=0)        # settles (or loads the settled state) under the lock too
+        env.step(np.zeros(env.action_space.shape, env.action_space.dtype))   # and the step's kernels
+        env.reset(seed=0)
     if env_wrapper is not None:
         from agents.wrappers import apply
         env = apply(env, env_wrapper)

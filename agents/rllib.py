@@ -44,7 +44,8 @@ def parse(argv=None):
     p.add_argument("--timesteps", type=int, default=20_000, help="env steps to sample")
     p.add_argument("--num-env-runners", type=int, default=1,
                    help="remote env runners (0: sample in this process)")
-    p.add_argument("--cpus-per-env-runner", type=int, default=1)
+    p.add_argument("--cpus-per-env-runner", type=int, default=None,
+                   help="CPUs (and Numba threads) per remote env runner (default 1)")
     p.add_argument("--address", default=None,
                    help="join a running Ray cluster ('auto' or HOST:PORT); default: local")
     p.add_argument("--num-cpus", type=int, default=None,
@@ -66,6 +67,10 @@ def parse(argv=None):
         p.error(f"--timesteps must be >= 1, got {a.timesteps}")
     if a.num_env_runners < 0:
         p.error(f"--num-env-runners must be >= 0, got {a.num_env_runners}")
+    if a.cpus_per_env_runner is not None and a.num_env_runners == 0:
+        p.error("--cpus-per-env-runner applies to remote env runners: not with "
+                "--num-env-runners 0 (this process samples with one Numba thread)")
+    a.cpus_per_env_runner = 1 if a.cpus_per_env_runner is None else a.cpus_per_env_runner
     for name in ("cpus_per_env_runner", "checkpoint_freq"):
         if getattr(a, name) < 1:
             p.error(f"--{name.replace('_', '-')} must be >= 1, got {getattr(a, name)}")
@@ -129,6 +134,16 @@ def build_config(args, settings, env_kwargs):
                         num_cpus_per_env_runner=args.cpus_per_env_runner)
            .learners(num_learners=0)
            .debugging(seed=args.seed))
+    model_config = settings.get("rl_module", {}).get("model_config")
+    if isinstance(model_config, dict):            # RLlib drops unknown keys without a word
+        import dataclasses
+
+        from ray.rllib.core.rl_module.default_model_config import DefaultModelConfig
+        known = {f.name for f in dataclasses.fields(DefaultModelConfig)}
+        unknown = sorted(set(model_config) - known)
+        if unknown:
+            raise SystemExit(f"rl_module.model_config: unknown keys {unknown} (RLlib's "
+                             f"DefaultModelConfig has {sorted(known)})")
     for section in SECTIONS:
         if section in settings:
             try:
@@ -159,7 +174,10 @@ def main(argv=None):
     out = os.path.abspath(args.out or os.path.join(
         "runs", f"rllib_{args.algo}_{args.env.split('/')[-1]}"))
     os.makedirs(out, exist_ok=True)
-    n_cpu = cluster.init(args.address, args.num_cpus, args.numba_cache, runtime_env)
+    try:
+        n_cpu = cluster.init(args.address, args.num_cpus, args.numba_cache, runtime_env)
+    except ValueError as e:
+        raise SystemExit(str(e))
     need = args.num_env_runners * args.cpus_per_env_runner
     if need > n_cpu:
         raise SystemExit(f"{args.num_env_runners} env runners x {args.cpus_per_env_runner} CPUs "
@@ -171,6 +189,8 @@ def main(argv=None):
               "seed": args.seed, "num_env_runners": args.num_env_runners,
               "cpus_per_env_runner": args.cpus_per_env_runner, "settings": settings,
               "ray_version": __import__("ray").__version__}
+    with open(os.path.join(out, "config.json"), "w") as f:   # evaluable mid-run
+        json.dump(dict(record, timesteps=0, wall_s=None), f, indent=2)
     t0 = time.perf_counter()
     algo = cfg.build_algo()
     if settings.get("zero_init_action"):
@@ -178,8 +198,12 @@ def main(argv=None):
     elif settings.get("log_std_init") is not None:
         raise SystemExit("log_std_init applies with zero_init_action: true only")
     build_s = time.perf_counter() - t0
+    # Numba's thread count is per thread: read it where each runner steps its env
+    record["env_runner_numba_threads"] = algo.env_runner_group.foreach_env_runner(
+        lambda runner: __import__("numba").get_num_threads(), local_env_runner=False)
     print(f"built RLlib {args.algo} with {args.num_env_runners} env runner(s) in {build_s:.1f} s "
-          f"(env compile / cache load included)")
+          f"(env compile / cache load included); Numba threads per runner: "
+          f"{record['env_runner_numba_threads']}")
     rows, sampled, it = [], 0, 0
     t_train = time.perf_counter()
     with open(os.path.join(out, "progress.csv"), "w", newline="") as f:
@@ -201,6 +225,9 @@ def main(argv=None):
                   f"mean episode return {ret:.2f}", flush=True)
             if it % args.checkpoint_freq == 0:
                 algo.save_to_path(ckpt)
+                with open(os.path.join(out, "config.json"), "w") as fc:
+                    json.dump(dict(record, timesteps=sampled, iterations=it, wall_s=None), fc,
+                              indent=2)
     wall = time.perf_counter() - t_train
     algo.save_to_path(ckpt)
     record.update(timesteps=sampled, iterations=it, build_s=build_s, wall_s=wall,
@@ -233,13 +260,16 @@ def start_at_zero_action(algo, log_std_init=None):
         if head is None:
             raise ValueError(f"zero_init_action: {type(module).__name__} has no policy head 'pi'")
         last = [m for m in head.modules() if isinstance(m, torch.nn.Linear)][-1]
-        n = last.out_features // 2                 # [mean, log_std] per action dimension
+        free = getattr(head, "log_std", None)      # model_config free_log_std: a parameter
         with torch.no_grad():
             last.weight.zero_()
-            last.bias.zero_()
+            last.bias.zero_()                      # the mean (and the log std, if an output)
             if log_std_init is not None:
-                last.bias[n:] = float(log_std_init)
-        return n
+                if isinstance(free, torch.nn.Parameter):
+                    free.fill_(float(log_std_init))
+                else:                              # outputs [mean, log_std] per dimension
+                    last.bias[last.out_features // 2:] = float(log_std_init)
+        return True
 
     algo.learner_group.foreach_learner(init)
     algo.env_runner_group.sync_weights(from_worker_or_learner_group=algo.learner_group,
@@ -248,8 +278,10 @@ def start_at_zero_action(algo, log_std_init=None):
 
 class RLlibPolicy:
     """A saved RLlib checkpoint's policy as a baseline-style policy: the RLModule's
-    deterministic action (the mean of its action distribution), clipped to the action
-    space. Loaded without starting Ray."""
+    deterministic action -- the mean of its Gaussian (PPO), or the squashed mean tanh(mu)
+    mapped to the distribution's bounds (SAC) -- clipped to the action space, as RLlib's
+    module-to-env connectors pass a Box(-1, 1) action to the env in training (unsquashing is
+    the identity there). Loaded without starting Ray."""
 
     def __init__(self, checkpoint):
         import numpy as np
@@ -262,7 +294,9 @@ class RLlibPolicy:
         if not os.path.isdir(path):
             raise ValueError(f"{checkpoint} is not an RLlib checkpoint (no {path})")
         self.module = RLModule.from_checkpoint(path)
+        from ray.rllib.core.distribution.torch.torch_distribution import TorchSquashedGaussian
         self.dist = self.module.get_inference_action_dist_cls()
+        self._squashed = issubclass(self.dist, TorchSquashedGaussian)
         space = self.module.action_space
         self.low, self.high = np.asarray(space.low), np.asarray(space.high)
         self._torch, self._np = torch, np
@@ -275,7 +309,11 @@ class RLlibPolicy:
         with torch.no_grad():
             batch = {"obs": torch.as_tensor(np.asarray(obs, dtype=np.float32)[None])}
             logits = self.module.forward_inference(batch)["action_dist_inputs"]
-            a = self.dist.from_logits(logits).to_deterministic().sample()[0].numpy()
+            dist = self.dist.from_logits(logits)
+            a = dist.to_deterministic().sample()
+            if self._squashed:     # SAC: tanh of the mean, mapped to [low, high], as sampled
+                a = dist.low + (torch.tanh(a) + 1.0) * 0.5 * (dist.high - dist.low)
+            a = a[0].numpy()
         return np.clip(a, self.low, self.high).astype(np.float32)
 
 

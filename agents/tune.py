@@ -86,6 +86,10 @@ def parse(argv=None):
             p.error(f"--{name.replace('_', '-')} must be >= 1, got {v}")
     if a.address is not None and a.num_cpus is not None:
         p.error("--num-cpus sets a local Ray instance's size: not with --address")
+    if a.grace_steps is not None and a.scheduler != "asha":
+        p.error("--grace-steps applies to --scheduler asha only")
+    if a.grace_steps is not None and a.grace_steps > a.timesteps:
+        p.error(f"--grace-steps ({a.grace_steps}) must be <= --timesteps ({a.timesteps})")
     if a.eval_freq > a.timesteps:
         p.error(f"--eval-freq ({a.eval_freq}) must be <= --timesteps ({a.timesteps}): a trial "
                 f"reports only at its evaluations")
@@ -123,6 +127,11 @@ def load_space(path, env_id):
                 raise ValueError(f"{path}: {name}: {dist} needs lo < hi, got {args!r}")
             if dist == "loguniform" and args[0] <= 0:
                 raise ValueError(f"{path}: {name}: loguniform needs lo > 0, got {args!r}")
+            if dist == "quniform" and not 0 < args[2] <= args[1] - args[0]:
+                raise ValueError(f"{path}: {name}: quniform's step q must be in (0, hi - lo], "
+                                 f"got {args!r}")
+            if dist == "randint" and not all(isinstance(v, int) for v in args):
+                raise ValueError(f"{path}: {name}: randint takes integers [lo, hi), got {args!r}")
         space[name] = (dist, list(args))
     if not space:
         raise ValueError(f"{path}: the search space of {env_id!r} is empty")
@@ -138,28 +147,43 @@ def tune_space(space):
 
 
 def yaml_value(v):
-    """``v`` as a ``--set`` value that YAML reads back as the same type (PyYAML reads 1e-05,
-    without a dot, as a string)."""
+    """``v`` as a ``--set`` value that YAML reads back as the same value and type (PyYAML reads
+    1e-05, without a dot, as a string; 'true' unquoted as a bool)."""
+    import yaml
+    if hasattr(v, "item") and not isinstance(v, (list, dict)):
+        v = v.item()                      # a numpy scalar
     if isinstance(v, bool) or v is None:
         return json.dumps(v)
     if isinstance(v, float):
-        text = repr(v)
-        return text if ("." in text and "e" not in text) else f"{v:.6e}"
-    if isinstance(v, (int, str)):
+        if math.isnan(v):
+            return ".nan"
+        if math.isinf(v):
+            return ".inf" if v > 0 else "-.inf"
+        text = repr(v)                    # shortest exact form
+        mantissa, e, exponent = text.partition("e")
+        if e and "." not in mantissa:
+            text = f"{mantissa}.0e{exponent if exponent[0] in '+-' else '+' + exponent}"
+        return text
+    if isinstance(v, int):
         return str(v)
-    return json.dumps(v)
+    if isinstance(v, str):
+        return v if yaml.safe_load(v) == v else json.dumps(v)
+    return json.dumps(list(v) if isinstance(v, tuple) else v)
 
 
 def _trial(config, *, algo, env_id, timesteps, eval_freq, eval_episodes, seed, fixed,
            env_kwargs, n_envs, cpus, out_root):
     """One Tune trial: an agents.train run with the sampled settings, reporting each
-    evaluation to Tune."""
+    evaluation to Tune. Evaluations at or past ``timesteps`` are reported after the run has
+    saved its model: a scheduler that stops the trial there (a rung at the last step) stops a
+    finished run, not one about to save."""
+    import numba
     from ray import tune
 
     from agents import cluster, train
     trial_id = tune.get_context().get_trial_id()
     out = os.path.join(out_root, "trials", trial_id)
-    threads = max(1, cpus // n_envs)
+    threads = cpus // n_envs
     kw = dict(env_kwargs, threads=threads)
     cluster.make_env(env_id, env_kwargs, threads=threads).close()   # compile under the lock
     argv = ["--algo", algo, "--env", env_id, "--timesteps", str(timesteps), "--seed", str(seed),
@@ -168,7 +192,19 @@ def _trial(config, *, algo, env_id, timesteps, eval_freq, eval_episodes, seed, f
             "--n-envs", str(n_envs), "--no-progress"]
     for k, v in list(fixed.items()) + list(config.items()):
         argv += ["--set", f"{k}={yaml_value(v)}"]
-    train.main(argv, on_evaluation=lambda m: tune.report(dict(m, trial_dir=out)))
+    final = []
+
+    def report(m):
+        # numba_threads: as seen on the thread that steps the envs (Numba's count is per thread)
+        m = dict(m, trial_dir=out, numba_threads=numba.get_num_threads())
+        if m["timesteps"] >= timesteps:
+            final.append(m)
+        else:
+            tune.report(m)
+
+    train.main(argv, on_evaluation=report)
+    for m in final:
+        tune.report(m)
 
 
 def main(argv=None):
@@ -189,6 +225,9 @@ def main(argv=None):
     if not isinstance(env_kwargs, dict) or "threads" in env_kwargs:
         raise SystemExit("--env-kwargs must be a JSON dict without 'threads' (the trial's CPUs "
                          "set it)")
+    if "n_envs" in space:
+        raise SystemExit("n_envs cannot be searched: it sets the CPUs a trial reserves "
+                         "(use --n-envs)")
     hp = load_hyperparams(args.algo, args.env)
     fixed = {}
     for item in args.set:
@@ -202,27 +241,41 @@ def main(argv=None):
     if unknown:
         print(f"note: {unknown} are not in {args.algo}.yml's {args.env} entry: the algorithm's "
               f"own defaults are replaced by the sampled values", file=sys.stderr)
-    n_envs = int(args.n_envs or fixed.get("n_envs", hp.get("n_envs", 1)))
+    if args.n_envs is not None and "n_envs" in fixed:
+        raise SystemExit("give n_envs once: --n-envs or --set n_envs=")
+    n_envs = int(args.n_envs or fixed.pop("n_envs", hp.get("n_envs", 1)))
     cpus = args.cpus_per_trial or n_envs
+    if cpus < n_envs:
+        raise SystemExit(f"--cpus-per-trial ({cpus}) must be >= the trial's n_envs ({n_envs}): "
+                         f"each env worker runs on a CPU of its own")
+    if cpus % n_envs:
+        print(f"warning: --cpus-per-trial {cpus} is not a multiple of n_envs {n_envs}: each env "
+              f"gets {cpus // n_envs} Numba thread(s), {cpus % n_envs} CPU(s) stay idle",
+              file=sys.stderr)
+
     out = os.path.abspath(args.out or os.path.join(
         "runs", f"tune_{args.algo}_{args.env.split('/')[-1]}"))
     os.makedirs(out, exist_ok=True)
-    n_cpu = cluster.init(args.address, args.num_cpus, args.numba_cache, runtime_env)
+    try:
+        n_cpu = cluster.init(args.address, args.num_cpus, args.numba_cache, runtime_env)
+    except ValueError as e:
+        raise SystemExit(str(e))
     if cpus > n_cpu:
-        raise SystemExit(f"--cpus-per-trial {cpus} is more than the cluster's {n_cpu} CPUs")
+        raise SystemExit(f"a trial's CPUs ({cpus}: --cpus-per-trial, default its n_envs) are more "
+                         f"than the cluster's {n_cpu}")
     n_evals = args.timesteps // args.eval_freq
     if args.scheduler == "asha":
         grace = args.grace_steps or min(2 * args.eval_freq, args.timesteps)
-        # max_t past the last report: a trial that reaches the end finishes its agents.train
-        # run (and saves model.zip) instead of being stopped at its last evaluation
-        scheduler = ASHAScheduler(time_attr="timesteps", max_t=args.timesteps + 1,
+        scheduler = ASHAScheduler(time_attr="timesteps", max_t=args.timesteps,
                                   grace_period=grace, reduction_factor=2)
     else:
         scheduler = FIFOScheduler()
-    search = None
     if args.search == "optuna":
         from ray.tune.search.optuna import OptunaSearch
         search = OptunaSearch(seed=args.seed)
+    else:
+        from ray.tune.search.basic_variant import BasicVariantGenerator
+        search = BasicVariantGenerator(random_state=args.seed)
     trainable = tune.with_resources(tune.with_parameters(
         _trial, algo=args.algo, env_id=args.env, timesteps=args.timesteps,
         eval_freq=args.eval_freq, eval_episodes=args.eval_episodes, seed=args.seed, fixed=fixed,
@@ -237,15 +290,16 @@ def main(argv=None):
           f"{args.eval_episodes} episodes each), {cpus} CPU(s) per trial on {n_cpu}; "
           f"search {args.search}, scheduler {args.scheduler}")
     grid = tuner.fit()
-    rows = summarise(grid, space)
+    rows = summarise(grid, space, args.timesteps)
     write_summary(out, rows, args, fixed)
     import ray
     ray.shutdown()
-    return 0 if any(r["status"] == "ok" for r in rows) else 1
+    return 0 if any(r["status"] != "error" for r in rows) else 1
 
 
-def summarise(grid, space):
-    """One row per trial, best first: sampled settings, best and last eval_return, steps."""
+def summarise(grid, space, max_t):
+    """One row per trial, best first: sampled settings, best and last eval_return, steps and
+    status (finished, stopped early by the scheduler, or error)."""
     rows = []
     for res in grid:
         df = res.metrics_dataframe
@@ -257,7 +311,9 @@ def summarise(grid, space):
                      res.metrics.get("trial_id", "?"),
                      "config": {k: res.config[k] for k in space if k in res.config},
                      "best_eval_return": best, "last_eval_return": last, "timesteps": steps,
-                     "status": "error" if res.error else "ok",
+                     "status": "error" if res.error else ("finished" if steps >= max_t
+                                                          else "stopped early"),
+                     "numba_threads": res.metrics.get("numba_threads"),
                      "trial_dir": res.metrics.get("trial_dir")})
     rows.sort(key=lambda r: -r["best_eval_return"] if math.isfinite(r["best_eval_return"])
               else math.inf)
@@ -269,11 +325,11 @@ def write_summary(out, rows, args, fixed):
     with open(os.path.join(out, "summary.csv"), "w", newline="") as f:
         w = csv.writer(f)
         w.writerow(["trial", *names, "best_eval_return", "last_eval_return", "timesteps",
-                    "status"])
+                    "status", "numba_threads"])
         for r in rows:
             w.writerow([r["trial"], *[r["config"].get(k, "") for k in names],
                         f"{r['best_eval_return']:.4f}", f"{r['last_eval_return']:.4f}",
-                        r["timesteps"], r["status"]])
+                        r["timesteps"], r["status"], r["numba_threads"]])
     fmt = (lambda v: f"{v:.3g}" if isinstance(v, float) else str(v))
     lines = [f"# Tune sweep: {args.algo} on {args.env}", "",
              f"{len(rows)} trials of up to {args.timesteps} steps, seed {args.seed}, evaluation "
@@ -290,7 +346,10 @@ def write_summary(out, rows, args, fixed):
     if best is not None:
         sets = " ".join(f"--set {k}={yaml_value(v)}"
                         for k, v in list(fixed.items()) + list(best["config"].items()))
-        command = f"python -m agents.train --algo {args.algo} --env {args.env} {sets}"
+        extra = f" --n-envs {args.n_envs}" if args.n_envs else ""
+        if args.env_kwargs.strip() not in ("", "{}"):
+            extra += f" --env-kwargs '{args.env_kwargs}'"
+        command = f"python -m agents.train --algo {args.algo} --env {args.env}{extra} {sets}"
         lines += ["", "Best trial's settings, ready to train with:", "", "    " + command]
     with open(os.path.join(out, "summary.md"), "w") as f:
         f.write("\n".join(lines) + "\n")

@@ -34,6 +34,8 @@ def test_shipped_search_spaces_load_and_name_known_hyperparameters(algo, env_id)
     ("{ENV}: {{lr: 0.1}}", "one {{distribution"),
     ("other/Env-v0: {{lr: {{uniform: [0, 1]}}}}", "no search space for"),
     ("{ENV}: {{}}", "empty"),
+    ("{ENV}: {{n: {{quniform: [0, 10, 0]}}}}", "step q must be in"),
+    ("{ENV}: {{n: {{randint: [1.5, 10]}}}}", "randint takes integers"),
 ])
 def test_bad_search_space_is_named(tmp_path, text, match):
     p = tmp_path / "space.yml"
@@ -47,11 +49,21 @@ def test_missing_search_space_file(tmp_path):
         tune.load_space(str(tmp_path / "nope.yml"), ENV)
 
 
-@pytest.mark.parametrize("v", [1e-05, 3.0e-4, 0.95, 2.5e12, 128, True, None, "lin_0.001",
-                               [64, 64], 1.0])
+@pytest.mark.parametrize("v", [1e-05, 3.0e-4, 0.95, 2.5e12, 1e16, 5.030416925289527e-05,
+                               -1e-300, 128, True, None, "lin_0.001", "true", "3", "a: b",
+                               float("inf"), -float("inf"), [64, 64], 1.0])
 def test_set_values_read_back_as_the_same_value(v):
-    assert yaml.safe_load(tune.yaml_value(v)) == v
-    assert type(yaml.safe_load(tune.yaml_value(v))) is type(v)
+    back = yaml.safe_load(tune.yaml_value(v))
+    assert back == v and type(back) is type(v)        # exactly: a trial trains on what it shows
+
+
+def test_set_values_nan_and_numpy():
+    import math
+
+    import numpy as np
+    assert math.isnan(yaml.safe_load(tune.yaml_value(float("nan"))))
+    assert yaml.safe_load(tune.yaml_value(np.float64(2.5e-4))) == 2.5e-4
+    assert yaml.safe_load(tune.yaml_value(np.int64(7))) == 7
 
 
 @pytest.mark.parametrize("argv, match", [
@@ -59,6 +71,9 @@ def test_set_values_read_back_as_the_same_value(v):
     (["--timesteps", "100", "--eval-freq", "200"], "--eval-freq .200. must be <= --timesteps"),
     (["--address", "auto", "--num-cpus", "2"], "not with --address"),
     (["--cpus-per-trial", "0"], "--cpus-per-trial must be >= 1"),
+    (["--scheduler", "fifo", "--grace-steps", "100"], "applies to --scheduler asha only"),
+    (["--timesteps", "100", "--eval-freq", "50", "--grace-steps", "200"],
+     "--grace-steps .200. must be <= --timesteps"),
 ])
 def test_tune_command_line_bounds(argv, match, capsys):
     with pytest.raises(SystemExit):
@@ -84,6 +99,7 @@ def test_rllib_settings_sections_and_overrides():
     (["--cpus-per-env-runner", "0"], "--cpus-per-env-runner must be >= 1"),
     (["--timesteps", "0"], "--timesteps must be >= 1"),
     (["--address", "auto", "--num-cpus", "2"], "not with --address"),
+    (["--num-env-runners", "0", "--cpus-per-env-runner", "2"], "not with --num-env-runners 0"),
 ])
 def test_rllib_command_line_bounds(argv, match, capsys):
     with pytest.raises(SystemExit):
@@ -100,4 +116,11 @@ def test_cluster_arguments_are_checked_before_ray_starts():
         with pytest.raises(ValueError, match="runtime_env must be a JSON dict"):
             cluster.parse_runtime_env(text)
     assert cluster.parse_runtime_env(None) == {}
+    with pytest.raises(ValueError, match="disagree"):
+        cluster.init(numba_cache="/a", runtime_env={"env_vars": {"NUMBA_CACHE_DIR": "/b"}})
     assert cluster.worker_threads() == 1             # outside a Ray worker
+
+
+def test_rllib_top_level_settings_are_overridable():
+    s = rllib.load_settings("ppo", ENV, ["zero_init_action=false", "log_std_init=null"])
+    assert s["zero_init_action"] is False and s["log_std_init"] is None

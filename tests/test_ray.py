@@ -33,6 +33,8 @@ def local_ray():
 
 
 def test_workers_get_threads_from_their_cpus_and_share_one_node_cache(local_ray):
+    """The first test of CI's Ray stage, so there it meets a cold cache: without the build
+    lock both workers would compile at once (tens of seconds each)."""
     @ray.remote
     class Worker:
         def build(self):
@@ -84,7 +86,9 @@ def test_tune_sweep_of_two_trials_writes_its_summary(tmp_path):
     assert rc == 0
     with open(out / "summary.csv") as f:
         rows = list(csv.DictReader(f))
-    assert len(rows) == 2 and {r["status"] for r in rows} == {"ok"}
+    assert len(rows) == 2 and {r["status"] for r in rows} == {"finished"}
+    # as seen on the thread that stepped the trial's envs (Tune runs a trial in a thread)
+    assert {r["numba_threads"] for r in rows} == {"1"}
     assert [int(r["timesteps"]) for r in rows] == [64, 64]
     assert float(rows[0]["best_eval_return"]) >= float(rows[1]["best_eval_return"])
     for r in rows:
@@ -135,6 +139,7 @@ def test_rllib_one_iteration_checkpoint_and_evaluation(algo, tmp_path):
     assert float(progress[0]["env_steps_per_s"]) > 0
     cfg = json.loads((out / "config.json").read_text())
     assert cfg["framework"] == "rllib" and cfg["timesteps"] >= 40
+    assert cfg["env_runner_numba_threads"] == [1]      # read on the runner's stepping thread
     with open(out / "evaluation.csv") as f:
         ev = list(csv.DictReader(f))
     # the agent beside the env's baselines, on the same seeds as agents.evaluate's default
@@ -155,3 +160,16 @@ def test_rllib_one_iteration_checkpoint_and_evaluation(algo, tmp_path):
     a = pol(obs, info)
     assert a.shape == (1,) and np.all(np.abs(a) <= 1.0)
     assert np.array_equal(a, pol(obs, info))           # deterministic
+
+
+def test_tune_refuses_what_it_would_ignore(tmp_path):
+    from agents import tune
+    space = tmp_path / "space.yml"
+    space.write_text(f"{ENV}:\n  n_envs: {{choice: [1, 2]}}\n")
+    base = ["--algo", "ppo", "--env", ENV, "--out", str(tmp_path / "o")]
+    with pytest.raises(SystemExit, match="n_envs cannot be searched"):
+        tune.main(base + ["--space", str(space)])
+    with pytest.raises(SystemExit, match="give n_envs once"):
+        tune.main(base + ["--n-envs", "2", "--set", "n_envs=1"])
+    with pytest.raises(SystemExit, match=r"--cpus-per-trial \(1\) must be >= the trial's n_envs"):
+        tune.main(base + ["--n-envs", "2", "--cpus-per-trial", "1"])

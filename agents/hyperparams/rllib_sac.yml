@@ -1,6 +1,8 @@
 # RLlib SAC (new API stack) for `python -m agents.rllib --algo sac`, keyed by env id; sections
 # as in rllib_ppo.yml. Settings follow sac.yml (learning rate, gamma, tau, batch 256, 1,000
-# random steps first, a 256x256 MLP); each iteration samples at least 200 steps.
+# random steps first, a 256x256 MLP) except the replay buffer: RLlib's prioritized episode
+# buffer (its default for SAC), where SB3 samples uniformly. Each iteration samples at least
+# 200 steps.
 sph_gym/WaveMachine-v0: &sac
   env_runners: {rollout_fragment_length: 8}
   training:
