@@ -174,9 +174,9 @@ def yaml_value(v):
 def _trial(config, *, algo, env_id, timesteps, eval_freq, eval_episodes, seed, fixed,
            env_kwargs, n_envs, cpus, out_root):
     """One Tune trial: an agents.train run with the sampled settings, reporting each
-    evaluation to Tune. Evaluations at or past ``timesteps`` are reported after the run has
-    saved its model: a scheduler that stops the trial there (a rung at the last step) stops a
-    finished run, not one about to save."""
+    evaluation to Tune. An evaluation at or past ``timesteps`` is reported once the run has
+    saved its model, marked finished: a scheduler that stops the trial there (a rung at the
+    last step, or max_t) stops a finished run, not one about to save."""
     import numba
     from ray import tune
 
@@ -192,19 +192,20 @@ def _trial(config, *, algo, env_id, timesteps, eval_freq, eval_episodes, seed, f
             "--n-envs", str(n_envs), "--no-progress"]
     for k, v in list(fixed.items()) + list(config.items()):
         argv += ["--set", f"{k}={yaml_value(v)}"]
-    final = []
+    last = {}
 
     def report(m):
         # numba_threads: as seen on the thread that steps the envs (Numba's count is per thread)
-        m = dict(m, trial_dir=out, numba_threads=numba.get_num_threads())
-        if m["timesteps"] >= timesteps:
-            final.append(m)
-        else:
-            tune.report(m)
+        last.update(m, trial_dir=out, numba_threads=numba.get_num_threads(), finished=False)
+        if m["timesteps"] < timesteps:
+            tune.report(dict(last))
 
     train.main(argv, on_evaluation=report)
-    for m in final:
-        tune.report(m)
+    with open(os.path.join(out, "config.json")) as f:
+        steps = int(json.load(f)["timesteps"])
+    # the run is complete (model.zip saved): one last report, the latest evaluation at the
+    # steps trained (the scheduler stops the trial here, with nothing left to do)
+    tune.report(dict(last, timesteps=max(steps, timesteps), finished=True))
 
 
 def main(argv=None):
@@ -290,14 +291,14 @@ def main(argv=None):
           f"{args.eval_episodes} episodes each), {cpus} CPU(s) per trial on {n_cpu}; "
           f"search {args.search}, scheduler {args.scheduler}")
     grid = tuner.fit()
-    rows = summarise(grid, space, args.timesteps)
+    rows = summarise(grid, space)
     write_summary(out, rows, args, fixed)
     import ray
     ray.shutdown()
     return 0 if any(r["status"] != "error" for r in rows) else 1
 
 
-def summarise(grid, space, max_t):
+def summarise(grid, space):
     """One row per trial, best first: sampled settings, best and last eval_return, steps and
     status (finished, stopped early by the scheduler, or error)."""
     rows = []
@@ -311,8 +312,8 @@ def summarise(grid, space, max_t):
                      res.metrics.get("trial_id", "?"),
                      "config": {k: res.config[k] for k in space if k in res.config},
                      "best_eval_return": best, "last_eval_return": last, "timesteps": steps,
-                     "status": "error" if res.error else ("finished" if steps >= max_t
-                                                          else "stopped early"),
+                     "status": "error" if res.error else (
+                         "finished" if res.metrics.get("finished") else "stopped early"),
                      "numba_threads": res.metrics.get("numba_threads"),
                      "trial_dir": res.metrics.get("trial_dir")})
     rows.sort(key=lambda r: -r["best_eval_return"] if math.isfinite(r["best_eval_return"])

@@ -18,12 +18,9 @@ import os
 import sys
 import time
 
-import numpy as np
-
 sys.path.insert(0, os.path.join(os.path.dirname(__file__), ".."))
 
-from solver import Simulation, scenes  # noqa: E402
-from solver.diagnostics import GaugeArray, harmonic_amplitudes  # noqa: E402
+from solver import validation  # noqa: E402
 from sph_gym.presets import PRESETS  # noqa: E402
 
 
@@ -35,25 +32,15 @@ def main(argv=None):
     p.add_argument("--duration", type=float, default=28.0)
     a = p.parse_args(argv)
     scheme = dict(PRESETS["fast"]["scheme"], **json.loads(a.scheme))
-    sc = scenes.wave_machine(dx=0.3 / a.d_over_dx, length=a.length, absorber=False, probes=(),
-                             scheme=scheme, motion="sine", period=1.0, height=0.024)
-    sim = Simulation(sc, threads=None)
-    xs = [0.3, 1.5, 3.0]
-    g = GaugeArray(xs)
-    g.record(sim)
     t0 = time.perf_counter()
-    while sim.time < a.duration - 1e-9:
-        sim.advance(1 / 40)
-        g.record(sim)
+    r = validation.wave_height_over_time(dx=0.3 / a.d_over_dx, scheme=scheme, length=a.length,
+                                         duration=a.duration)
     wall = time.perf_counter() - t0
-    t, eta = g.t, g.eta
-    print(f"d/{a.d_over_dx} scheme={scheme} length={a.length} m, {sim.n} particles, "
+    print(f"d/{a.d_over_dx} scheme={scheme} length={a.length} m, {r['n']} particles, "
           f"{wall:.0f} wall s for {a.duration} s")
-    print("window (s) | " + " | ".join(f"H at {x} m (mm)" for x in xs))
-    for w0 in np.arange(4.0, a.duration - 6.0 + 1e-9, 6.0):
-        m = (t >= w0) & (t <= w0 + 6.0)
-        A = harmonic_amplitudes(t[m], eta[m], 1.0, 1)[0]
-        print(f"{w0:.0f}-{w0 + 6:.0f} | " + " | ".join(f"{2 * abs(v) * 1e3:.1f}" for v in A))
+    print("window (s) | " + " | ".join(f"H at {x:g} m (mm)" for x in r["x"]))
+    for w0, H in zip(r["windows"], r["H"]):
+        print(f"{w0:.0f}-{w0 + 6:.0f} | " + " | ".join(f"{1e3 * h:.1f}" for h in H))
 
 
 if __name__ == "__main__":

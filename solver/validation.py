@@ -262,6 +262,35 @@ def wave_decay(paddle="piston", period=1.0, depth=0.3, dx=None, physics=None, sc
             **_cost(sim, t0, n0)}
 
 
+def wave_height_over_time(period=1.0, height=0.024, depth=0.3, dx=None, physics=None,
+                          scheme=None, length=20.0, duration=28.0, gauges=(0.3, 1.5, 3.0),
+                          window=6.0, start=4.0):
+    """Whether a flume keeps its wave height as a run goes on: a piston's regular wave in a
+    flume long enough that its far wall returns nothing to the gauges within ``duration``
+    (no absorbing zone; 20 m returns the reflection to 3 m after ~40 s), the first-harmonic
+    height at each gauge over consecutive ``window`` s from ``start`` s. ``wave_decay``
+    measures the first wave train only; this shows whether the loss grows with time. Returns
+    ``windows`` (start times), ``H`` (m, windows x gauges), ``late_over_early`` per gauge (the
+    last window's height over the first's), ``x`` and the cost."""
+    from .diagnostics import GaugeArray, harmonic_amplitudes
+    dx = depth / 10 if dx is None else dx
+    check_range("duration", duration, start + window, None)
+    sc = scenes.wave_machine(dx=dx, depth=depth, length=length, absorber=False, probes=(),
+                             physics=physics, scheme=scheme, motion="sine", period=period,
+                             height=height)
+    sim, t0, n0 = _start(sc)
+    g = GaugeArray(list(gauges))
+    t, eta = _record(sim, g, duration, period / 40)
+    starts = np.arange(start, duration - window + 1e-9, window)
+    H = []
+    for w0 in starts:
+        m = (t >= w0) & (t <= w0 + window)
+        H.append(2 * np.abs(harmonic_amplitudes(t[m], eta[m], period, 1)[0]))
+    H = np.array(H)
+    return {"windows": starts, "H": H, "late_over_early": H[-1] / H[0], "x": np.array(gauges),
+            "error": 1.0 - H[-1, -1] / H[0, -1], **_cost(sim, t0, n0)}
+
+
 CASES = {"piston": lambda **k: biesel("piston", **k), "flap": lambda **k: biesel("flap", **k),
          "standing_wave": standing_wave, "dam_break": dam_break, "hydrostatic": hydrostatic}
 

@@ -159,3 +159,9 @@ def test_sloshing_damping_arguments(kw, name):
     from solver import validation
     with pytest.raises(ValueError, match=name):
         validation.sloshing_damping(**kw)
+
+
+def test_wave_height_over_time_needs_one_window():
+    from solver import validation
+    with pytest.raises(ValueError, match=r"duration must be a finite number >= 10.0"):
+        validation.wave_height_over_time(duration=5.0)           # start 4 s + window 6 s
