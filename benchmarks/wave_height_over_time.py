@@ -1,7 +1,7 @@
 """Does a flume keep its wave height as a run goes on? (docs/results.md, "Wave generation")
 
     python benchmarks/wave_height_over_time.py [--d-over-dx 10] [--scheme '{"c0_factor": 7}']
-                                               [--length 20] [--duration 28]
+                                               [--length 20] [--duration 28] [--offsets 0 0.001 ...]
 
 A regular wave (T 1 s, H 0.024 m, depth 0.3 m, piston) in a flume long enough that nothing
 comes back from its far wall within the run (no absorbing zone: 20 m returns the reflection
@@ -10,13 +10,15 @@ over consecutive 6 s windows from 4 s. The wave-decay benchmark measures the fir
 train only; this one shows whether the loss per wavelength grows with time (it does at the
 fast preset's c0 = 5 sqrt(gd) at d/10: 21.7 -> 17.3 mm at 3 m between 4-10 s and 22-28 s; it
 does not at c0 = 7 or 10). Default scheme: the fast preset's, with --scheme's settings
-replacing its own. 1 Numba thread unless NUMBA_NUM_THREADS says otherwise; ~45 s at d/10.
+replacing its own. Numba's default thread count; ~45 s a run at d/10.
 """
 import argparse
 import json
 import os
 import sys
 import time
+
+import numpy as np
 
 sys.path.insert(0, os.path.join(os.path.dirname(__file__), ".."))
 
@@ -30,17 +32,28 @@ def main(argv=None):
     p.add_argument("--scheme", default="{}", help="JSON scheme settings over the fast preset's")
     p.add_argument("--length", type=float, default=20.0)
     p.add_argument("--duration", type=float, default=28.0)
+    p.add_argument("--offsets", type=float, nargs="+", default=[0.0],
+                   help="schedule offsets (s): one run each, then the ensemble's mean and range "
+                        "of late / early per gauge")
     a = p.parse_args(argv)
     scheme = dict(PRESETS["fast"]["scheme"], **json.loads(a.scheme))
-    t0 = time.perf_counter()
-    r = validation.wave_height_over_time(dx=0.3 / a.d_over_dx, scheme=scheme, length=a.length,
-                                         duration=a.duration)
-    wall = time.perf_counter() - t0
-    print(f"d/{a.d_over_dx} scheme={scheme} length={a.length} m, {r['n']} particles, "
-          f"{wall:.0f} wall s for {a.duration} s")
-    print("window (s) | " + " | ".join(f"H at {x:g} m (mm)" for x in r["x"]))
-    for w0, H in zip(r["windows"], r["H"]):
-        print(f"{w0:.0f}-{w0 + 6:.0f} | " + " | ".join(f"{1e3 * h:.1f}" for h in H))
+    ratios = []
+    for off in a.offsets:
+        t0 = time.perf_counter()
+        r = validation.wave_height_over_time(dx=0.3 / a.d_over_dx, scheme=scheme,
+                                             length=a.length, duration=a.duration,
+                                             schedule_offset=off)
+        wall = time.perf_counter() - t0
+        print(f"d/{a.d_over_dx} scheme={scheme} length={a.length} m, {r['n']} particles, "
+              f"schedule offset {off:g} s, {wall:.0f} wall s for {a.duration} s")
+        print("window (s) | " + " | ".join(f"H at {x:g} m (mm)" for x in r["x"]))
+        for w0, H in zip(r["windows"], r["H"]):
+            print(f"{w0:.0f}-{w0 + 6:.0f} | " + " | ".join(f"{1e3 * h:.1f}" for h in H))
+        ratios.append(r["late_over_early"])
+    ratios = np.array(ratios)
+    print(f"late / early over {len(ratios)} run(s): " + " | ".join(
+        f"{x:g} m: {m:.3f} [{lo:.3f}, {hi:.3f}]" for x, m, lo, hi in
+        zip(r["x"], ratios.mean(0), ratios.min(0), ratios.max(0))), flush=True)
 
 
 if __name__ == "__main__":

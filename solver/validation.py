@@ -264,21 +264,28 @@ def wave_decay(paddle="piston", period=1.0, depth=0.3, dx=None, physics=None, sc
 
 def wave_height_over_time(period=1.0, height=0.024, depth=0.3, dx=None, physics=None,
                           scheme=None, length=20.0, duration=28.0, gauges=(0.3, 1.5, 3.0),
-                          window=6.0, start=4.0):
+                          window=6.0, start=4.0, schedule_offset=0.0):
     """Whether a flume keeps its wave height as a run goes on: a piston's regular wave in a
     flume long enough that its far wall returns nothing to the gauges within ``duration``
     (no absorbing zone; 20 m returns the reflection to 3 m after ~40 s), the first-harmonic
     height at each gauge over consecutive ``window`` s from ``start`` s. ``wave_decay``
     measures the first wave train only; this shows whether the loss grows with time. Returns
     ``windows`` (start times), ``H`` (m, windows x gauges), ``late_over_early`` per gauge (the
-    last window's height over the first's), ``x`` and the cost."""
+    last window's height over the first's), ``x`` and the cost.
+
+    ``schedule_offset`` (s, in [0, 0.05]) is simulated before the first record: the same
+    physics on a shifted sub-step schedule. The late windows are sensitive to such a shift
+    (particle disorder), so an ensemble over offsets measures what a single run cannot."""
     from .diagnostics import GaugeArray, harmonic_amplitudes
     dx = depth / 10 if dx is None else dx
     check_range("duration", duration, start + window, None)
+    check_range("schedule_offset", schedule_offset, 0.0, 0.05)
     sc = scenes.wave_machine(dx=dx, depth=depth, length=length, absorber=False, probes=(),
                              physics=physics, scheme=scheme, motion="sine", period=period,
                              height=height)
     sim, t0, n0 = _start(sc)
+    if schedule_offset > 0:
+        sim.advance(schedule_offset)
     g = GaugeArray(list(gauges))
     t, eta = _record(sim, g, duration, period / 40)
     starts = np.arange(start, duration - window + 1e-9, window)
