@@ -7,9 +7,11 @@ A regular wave (T 1 s, H 0.024 m, depth 0.3 m, piston) in a flume long enough th
 comes back from its far wall within the run (no absorbing zone: 20 m returns the reflection
 to 3 m after ~40 s), gauges at 0.3, 1.5 and 3 m; prints each gauge's first-harmonic height
 over consecutive 6 s windows from 4 s. The wave-decay benchmark measures the first wave
-train only; this one shows whether the loss per wavelength grows with time (it does at the
-fast preset's c0 = 5 sqrt(gd) at d/10: 21.7 -> 17.3 mm at 3 m between 4-10 s and 22-28 s; it
-does not at c0 = 7 or 10). Default scheme: the fast preset's, with --scheme's settings
+train only; this one shows whether the loss per wavelength grows with time. One run's late
+windows move by several per cent with a shift of the sub-step schedule, so compare ensembles
+(``--offsets``): at d/10 the height at 3 m in 22-28 s over 4-10 s is 0.823 [0.754, 0.856]
+at the fast preset's c0 = 5 sqrt(gd) and 0.922 [0.883, 0.954] at c0 = 7 (four offsets each;
+docs/results.md). Default scheme: the fast preset's, with --scheme's settings
 replacing its own. Numba's default thread count; ~45 s a run at d/10.
 """
 import argparse
