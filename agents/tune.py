@@ -32,6 +32,7 @@ import csv
 import json
 import math
 import os
+import shlex
 import sys
 
 from agents.registry import ALGOS
@@ -148,9 +149,16 @@ def tune_space(space):
 
 def yaml_value(v):
     """``v`` as a ``--set`` value that YAML reads back as the same value and type (PyYAML reads
-    1e-05, without a dot, as a string; 'true' unquoted as a bool)."""
+    1e-05, without a dot, as a string; 'true' unquoted as a bool); lists and dicts in flow
+    style, their items written the same way."""
     import yaml
-    if hasattr(v, "item") and not isinstance(v, (list, dict)):
+    if isinstance(v, str):
+        return v if yaml.safe_load(v) == v else json.dumps(v)
+    return _yaml_flow(v)
+
+
+def _yaml_flow(v):
+    if hasattr(v, "item") and not isinstance(v, (list, dict, tuple)):
         v = v.item()                      # a numpy scalar
     if isinstance(v, bool) or v is None:
         return json.dumps(v)
@@ -167,8 +175,12 @@ def yaml_value(v):
     if isinstance(v, int):
         return str(v)
     if isinstance(v, str):
-        return v if yaml.safe_load(v) == v else json.dumps(v)
-    return json.dumps(list(v) if isinstance(v, tuple) else v)
+        return json.dumps(v)              # inside a collection: always quoted
+    if isinstance(v, (list, tuple)):
+        return "[" + ", ".join(_yaml_flow(x) for x in v) + "]"
+    if isinstance(v, dict):
+        return "{" + ", ".join(f"{_yaml_flow(k)}: {_yaml_flow(x)}" for k, x in v.items()) + "}"
+    raise ValueError(f"cannot write {v!r} ({type(v).__name__}) as a --set value")
 
 
 def _trial(config, *, algo, env_id, timesteps, eval_freq, eval_episodes, seed, fixed,
@@ -292,7 +304,7 @@ def main(argv=None):
           f"search {args.search}, scheduler {args.scheduler}")
     grid = tuner.fit()
     rows = summarise(grid, space)
-    write_summary(out, rows, args, fixed)
+    write_summary(out, rows, args, fixed, n_envs)
     import ray
     ray.shutdown()
     return 0 if any(r["status"] != "error" for r in rows) else 1
@@ -321,7 +333,7 @@ def summarise(grid, space):
     return rows
 
 
-def write_summary(out, rows, args, fixed):
+def write_summary(out, rows, args, fixed, n_envs):
     names = sorted({k for r in rows for k in r["config"]})
     with open(os.path.join(out, "summary.csv"), "w", newline="") as f:
         w = csv.writer(f)
@@ -347,9 +359,9 @@ def write_summary(out, rows, args, fixed):
     if best is not None:
         sets = " ".join(f"--set {k}={yaml_value(v)}"
                         for k, v in list(fixed.items()) + list(best["config"].items()))
-        extra = f" --n-envs {args.n_envs}" if args.n_envs else ""
+        extra = f" --n-envs {n_envs}"         # as the trials ran, whatever set it
         if args.env_kwargs.strip() not in ("", "{}"):
-            extra += f" --env-kwargs '{args.env_kwargs}'"
+            extra += f" --env-kwargs {shlex.quote(args.env_kwargs)}"
         command = f"python -m agents.train --algo {args.algo} --env {args.env}{extra} {sets}"
         lines += ["", "Best trial's settings, ready to train with:", "", "    " + command]
     with open(os.path.join(out, "summary.md"), "w") as f:
@@ -357,7 +369,7 @@ def write_summary(out, rows, args, fixed):
     with open(os.path.join(out, "best.json"), "w") as f:
         json.dump({"trial": best["trial"] if best else None,
                    "config": best["config"] if best else None,
-                   "fixed": fixed, "best_eval_return": best["best_eval_return"] if best else None,
+                   "fixed": fixed, "n_envs": n_envs, "best_eval_return": best["best_eval_return"] if best else None,
                    "trial_dir": best["trial_dir"] if best else None, "command": command},
                   f, indent=2)
     print("\n".join(lines[4:]))

@@ -57,6 +57,13 @@ def test_set_values_read_back_as_the_same_value(v):
     assert back == v and type(back) is type(v)        # exactly: a trial trains on what it shows
 
 
+@pytest.mark.parametrize("v", [[1e-05], {"log_std_init": -1e-05, "net_arch": [64, 64]},
+                               [float("inf"), "true", None], {"a: b": "c, d"}, (1, 2.5e-7)])
+def test_set_collections_read_back_item_by_item(v):
+    back = yaml.safe_load(tune.yaml_value(v))
+    assert back == (list(v) if isinstance(v, tuple) else v)
+
+
 def test_set_values_nan_and_numpy():
     import math
 
@@ -64,6 +71,7 @@ def test_set_values_nan_and_numpy():
     assert math.isnan(yaml.safe_load(tune.yaml_value(float("nan"))))
     assert yaml.safe_load(tune.yaml_value(np.float64(2.5e-4))) == 2.5e-4
     assert yaml.safe_load(tune.yaml_value(np.int64(7))) == 7
+    assert yaml.safe_load(tune.yaml_value([np.float32(1.0), np.int64(2)])) == [1.0, 2]
 
 
 @pytest.mark.parametrize("argv, match", [

@@ -111,6 +111,7 @@ def test_tune_sweep_of_two_trials_writes_its_summary(tmp_path):
                                                                   rel=1e-6)
     assert yaml.safe_load(sets["gamma"]) == best["config"]["gamma"]
     assert yaml.safe_load(sets["n_steps"]) == 32
+    assert a.n_envs == 1 and json.loads(a.env_kwargs) == SHORT        # as the trials ran
 
 
 RLLIB_SMALL = {
