@@ -59,6 +59,19 @@ def parse_runtime_env(text):
     return env
 
 
+def parse_env_kwargs(text):
+    """An ``--env-kwargs`` JSON dict for environments built in Ray workers: without ``threads``,
+    which the worker's CPU share sets (``make_env``)."""
+    try:
+        kw = json.loads(text) if text else {}
+    except json.JSONDecodeError as e:
+        raise ValueError(f"env_kwargs must be a JSON dict, got {text!r}: {e}") from None
+    if not isinstance(kw, dict) or "threads" in kw:
+        raise ValueError(f"env_kwargs must be a JSON dict without 'threads' (a Ray worker's CPU "
+                         f"share sets it), got {text!r}")
+    return kw
+
+
 def init(address=None, num_cpus=None, numba_cache=None, runtime_env=None):
     """Start a local Ray instance (``address=None``: the embedded default, ``num_cpus`` cores,
     on the loopback address only) or join a running cluster (``"auto"`` or ``"HOST:PORT"``,

@@ -163,13 +163,10 @@ def main(argv=None):
                                          NUM_ENV_STEPS_SAMPLED_LIFETIME)
     try:
         settings = load_settings(args.algo, args.env, args.set)
-        env_kwargs = json.loads(args.env_kwargs)
+        env_kwargs = cluster.parse_env_kwargs(args.env_kwargs)
         runtime_env = cluster.parse_runtime_env(args.runtime_env)
-    except (ValueError, json.JSONDecodeError) as e:
+    except ValueError as e:
         raise SystemExit(str(e))
-    if not isinstance(env_kwargs, dict) or "threads" in env_kwargs:
-        raise SystemExit("--env-kwargs must be a JSON dict without 'threads' (the env runner's "
-                         "CPUs set it)")
     torch.set_num_threads(1)
     out = os.path.abspath(args.out or os.path.join(
         "runs", f"rllib_{args.algo}_{args.env.split('/')[-1]}"))

@@ -231,13 +231,10 @@ def main(argv=None):
     from agents.train import load_hyperparams
     try:
         space = load_space(args.space or space_path(args.algo), args.env)
-        env_kwargs = json.loads(args.env_kwargs)
+        env_kwargs = cluster.parse_env_kwargs(args.env_kwargs)
         runtime_env = cluster.parse_runtime_env(args.runtime_env)
-    except (ValueError, json.JSONDecodeError) as e:
+    except ValueError as e:
         raise SystemExit(str(e))
-    if not isinstance(env_kwargs, dict) or "threads" in env_kwargs:
-        raise SystemExit("--env-kwargs must be a JSON dict without 'threads' (the trial's CPUs "
-                         "set it)")
     if "n_envs" in space:
         raise SystemExit("n_envs cannot be searched: it sets the CPUs a trial reserves "
                          "(use --n-envs)")
