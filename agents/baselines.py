@@ -168,6 +168,48 @@ class Awas:
         return 0.5 * s.stroke * r * math.sin(w * t)
 
 
+class TunedAbsorber(Awas):
+    """The strongest classic absorber for an environment: ``Awas`` toward still water,
+    U = -gain_factor sqrt(g/d) eta_wall - X / drift_time, with the settings tuned for the
+    environment on seeds apart from the evaluation's (``agents.registry.TUNED_BASELINES``;
+    the grid and its results in docs/results.md, "The stroke-limited absorber")."""
+
+    def __init__(self, env, gain_factor=None, drift_time=None):
+        from agents.registry import tuned_settings
+        e = env.unwrapped
+        st = tuned_settings(env, "tuned_absorber")
+        gf = st["gain_factor"] if gain_factor is None else gain_factor
+        dt = st["drift_time"] if drift_time is None else drift_time
+        if not (math.isfinite(gf) and gf > 0):
+            raise ValueError(f"gain_factor must be a finite number > 0, got {gf!r}")
+        self.gain_factor = float(gf)
+        super().__init__(env, gain=self.gain_factor * math.sqrt(e.scene.physics.g / e.depth),
+                         drift_time=dt)
+
+
+class PlayedMotion:
+    """Plays a wall velocity given at every sub-step end (``bound.velocity`` of
+    ``sph_gym.bound.optimal_control_bound``) open loop: the command of each interval is the
+    velocity at its end (the env ramps to it). How the optimum's motion fares in SPH."""
+
+    def __init__(self, env, velocity, substeps):
+        self.env = env.unwrapped
+        u = np.asarray(velocity, dtype=np.float64)
+        if u.ndim != 1 or u.size % substeps:
+            raise ValueError(f"velocity must be a flat array of n_steps x substeps ({substeps}) "
+                             f"values, got shape {u.shape}")
+        self.u = u.reshape(-1, substeps)[:, -1]
+        self.k = 0
+
+    def reset(self, obs=None, info=None):
+        self.k = 0
+
+    def __call__(self, obs, info):
+        u = self.u[min(self.k, len(self.u) - 1)]
+        self.k += 1
+        return np.array([np.clip(u / self.env.max_speed, -1, 1)], dtype=np.float32)
+
+
 def rollout(env, policy, seed=None, options=None, record=None):
     """Run one episode; returns (return, n_steps, last info). ``record(env, obs, info)`` is
     called after reset and every step (for probes and frames)."""
@@ -188,7 +230,7 @@ def rollout(env, policy, seed=None, options=None, record=None):
 
 # every scripted policy by name (agents.registry.ENV_BASELINES says which an env is compared with)
 BASELINES = {"biesel_sine": BieselSine, "linear_absorber": LinearAbsorber, "awas": Awas,
-             "zero": Zero}
+             "tuned_absorber": TunedAbsorber, "zero": Zero}
 
 
 def make_baseline(name, env):

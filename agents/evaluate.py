@@ -28,9 +28,18 @@ def parse(argv=None):
     p.add_argument("--seed", type=int, default=1000)
     p.add_argument("--out", default=None, help="default: the model's folder")
     p.add_argument("--no-video", action="store_true")
+    p.add_argument("--env-kwargs", default="{}",
+                   help="JSON dict over the training env's kwargs (e.g. '{\"backend\": \"sph\"}' "
+                        "for a model trained on the linear backend, '{\"dx\": 0.01}')")
     a = p.parse_args(argv)
     if a.episodes < 1:
         p.error("--episodes must be >= 1")
+    try:
+        a.env_kwargs = json.loads(a.env_kwargs)
+    except json.JSONDecodeError as e:
+        p.error(f"--env-kwargs must be a JSON dict: {e}")
+    if not isinstance(a.env_kwargs, dict):
+        p.error(f"--env-kwargs must be a JSON dict, got {a.env_kwargs!r}")
     a.model = a.model.rstrip(os.sep) or os.sep       # a checkpoint folder given as DIR/
     if not os.path.exists(a.model):
         p.error(f"--model {a.model} does not exist")
@@ -52,56 +61,74 @@ class ModelPolicy:
         return action
 
 
-def main(argv=None):
-    args = parse(argv)
-    require_sb3()
+def load_agent(model_path):
+    """A saved model (an SB3 zip, or an agents.rllib checkpoint folder) as a policy, with its
+    run's config.json: (policy, cfg, cfg_path). The policy normalises observations as in
+    training; it acts on the env wrapped as ``cfg["env_wrapper"]`` says (``wrap_for``)."""
     import pickle
-
-    import gymnasium as gym
-    import numpy as np
-    import sph_gym  # noqa: F401
-    from agents.baselines import rollout
-    from agents.registry import algo_class, make_baselines
-    folder = os.path.dirname(os.path.abspath(args.model))
+    from agents.registry import algo_class
+    folder = os.path.dirname(os.path.abspath(model_path))
     # beside the model, or one up for a checkpoint in <run>/checkpoints/
     cands = [os.path.join(folder, "config.json"), os.path.join(os.path.dirname(folder), "config.json")]
     cfg_path = next((c for c in cands if os.path.exists(c)), None)
     if cfg_path is None:
-        raise SystemExit(f"no config.json beside {args.model} or in its run folder: it records "
+        raise SystemExit(f"no config.json beside {model_path} or in its run folder: it records "
                          f"the algorithm and env")
     with open(cfg_path) as f:
         cfg = json.load(f)
-    vecnorm = None
     if cfg.get("framework") == "rllib":       # a checkpoint folder of agents.rllib
         from agents.cluster import require_ray
         from agents.rllib import RLlibPolicy
         require_ray()
         try:
-            agent = RLlibPolicy(args.model)
+            agent = RLlibPolicy(model_path)
         except ValueError as e:
             raise SystemExit(str(e))
     else:
-        agent = ModelPolicy(algo_class(cfg["algo"]).load(args.model, device="cpu"))
+        require_sb3()
+        agent = ModelPolicy(algo_class(cfg["algo"]).load(model_path, device="cpu"))
     if cfg.get("normalize"):
         from agents.train import vecnormalize_candidates
-        found = [p for p in vecnormalize_candidates(os.path.abspath(args.model)) if os.path.exists(p)]
+        found = [p for p in vecnormalize_candidates(os.path.abspath(model_path)) if os.path.exists(p)]
         if not found:
-            raise SystemExit(f"{args.model} was trained with VecNormalize but no statistics were "
+            raise SystemExit(f"{model_path} was trained with VecNormalize but no statistics were "
                              f"found beside it (looked for "
-                             f"{[os.path.basename(p) for p in vecnormalize_candidates(args.model)]})")
+                             f"{[os.path.basename(p) for p in vecnormalize_candidates(model_path)]})")
         with open(found[0], "rb") as f:
             vecnorm = pickle.load(f)
         vecnorm.training = False
         agent.vecnorm = vecnorm
+    return agent, cfg, cfg_path
+
+
+def wrap_for(cfg, env):
+    """``env`` wrapped as the model of ``cfg`` (its run's config.json) acted in training."""
+    from agents.wrappers import apply
+    spec = cfg.get("env_wrapper")
+    return apply(env, spec) if spec is not None else env
+
+
+def main(argv=None):
+    args = parse(argv)
+    import gymnasium as gym
+    import numpy as np
+    import sph_gym  # noqa: F401
+    from agents.baselines import rollout
+    from agents.registry import make_baselines
+    folder = os.path.dirname(os.path.abspath(args.model))
+    agent, cfg, cfg_path = load_agent(args.model)
     out = args.out or folder
     os.makedirs(out, exist_ok=True)
     env_id = cfg["env"]
-    kw = cfg.get("env_kwargs", {})
+    kw = dict(cfg.get("env_kwargs", {}))
+    # a policy-transfer run: the model's env with some settings changed (a finer dx, SPH
+    # instead of the linear backend it was trained on)
+    kw.update(args.env_kwargs)
     env = gym.make(env_id, **kw)
     from agents.wrappers import apply
     spec = cfg.get("env_wrapper")
     try:
-        model_env = apply(gym.make(env_id, **kw), spec) if spec is not None else env
+        model_env = wrap_for(cfg, gym.make(env_id, **kw)) if spec is not None else env
     except ValueError as e:
         raise SystemExit(f"{cfg_path}: {e}")
     baselines = make_baselines(env_id, env)

@@ -16,7 +16,25 @@ RLLIB_ALGOS = {"ppo": "PPOConfig", "sac": "SACConfig"}
 ENV_BASELINES = {
     "sph_gym/WaveMachine-v0": ("biesel_sine", "zero"),
     "sph_gym/WaveAbsorb-v0": ("linear_absorber", "zero"),
+    "sph_gym/StrokeLimitedAbsorb-v0": ("tuned_absorber", "linear_absorber", "zero"),
 }
+
+# baselines whose settings were tuned per environment, on seeds 0-19 of the linear backend
+# (python benchmarks/stroke_limited.py tune; docs/results.md, "The stroke-limited absorber")
+TUNED_BASELINES = {
+    "sph_gym/StrokeLimitedAbsorb-v0": {"tuned_absorber": {"gain_factor": 0.35, "drift_time": 0.0}},
+}
+
+
+def tuned_settings(env, name):
+    """The tuned settings of baseline ``name`` for ``env`` (made with gym.make)."""
+    spec = getattr(env, "spec", None) or getattr(env.unwrapped, "spec", None)
+    env_id = getattr(spec, "id", None)
+    if env_id not in TUNED_BASELINES or name not in TUNED_BASELINES[env_id]:
+        have = sorted(k for k, v in TUNED_BASELINES.items() if name in v)
+        raise ValueError(f"{name} has tuned settings for {have} only, not for {env_id!r}; "
+                         f"give its settings explicitly")
+    return TUNED_BASELINES[env_id][name]
 
 
 def algo_class(name):

@@ -16,6 +16,7 @@ __version__ = "0.1.0"
 ENVS = {
     "sph_gym/WaveMachine-v0": "sph_gym.envs.wave_machine:WaveMachineEnv",
     "sph_gym/WaveAbsorb-v0": "sph_gym.envs.wave_absorb:WaveAbsorbEnv",
+    "sph_gym/StrokeLimitedAbsorb-v0": "sph_gym.envs.wave_absorb:StrokeLimitedAbsorbEnv",
 }
 ENV_IDS = tuple(ENVS)
 

@@ -21,9 +21,12 @@ class FlumeRenderer:
     def rgb(self, sim, probe_x=None, target=None, speed_scale=None):
         """``target``: optional (x, eta) of the target wave to overlay (m); ``speed_scale``:
         the speed (m/s) shown in the ramp's top colour."""
-        img = render_simulation(sim, rast=self.rast, speed_scale=speed_scale)
         r = self.rast
         d = sim.scene.depth or 0.0
+        if getattr(sim, "tank", None) is not None:       # the linear backend: no particles
+            img = self._modal(sim, d)
+        else:
+            img = render_simulation(sim, rast=r, speed_scale=speed_scale)
         if probe_x is not None:
             lo, hi = probe_x
             i0, _ = r.to_px(lo, 0.0)
@@ -39,6 +42,25 @@ class FlumeRenderer:
             ii, jj = r.to_px(xs, d + eta)
             ok = (ii >= 0) & (ii < r.width) & (jj >= 0) & (jj < r.height)
             img[jj[ok], ii[ok]] = (200, 30, 30)
+        return img
+
+    def _modal(self, sim, d):
+        """The linear backend's tank: the water below its surface eta(x), the paddle a line."""
+        r = self.rast
+        img = r.blank()
+        xs = r.x0 + (np.arange(r.width) + 0.5) / r.scale
+        tank = sim.tank
+        inside = (xs >= 0.0) & (xs <= tank.length)
+        eta = np.where(inside, tank.elevation(np.clip(xs, 0.0, tank.length)), -np.inf)
+        _, j_top = r.to_px(xs, d + eta)
+        _, j_floor = r.to_px(xs, np.zeros_like(xs))
+        rows = np.arange(r.height)[:, None]
+        water = inside[None, :] & (rows >= j_top[None, :]) & (rows <= j_floor[None, :])
+        img[water] = (70, 130, 200)
+        x_wall = sim.wall_state()[0] * sim.lever
+        r.line(img, x_wall, 0.0, x_wall, 1.5 * d)
+        r.line(img, tank.length, 0.0, tank.length, 1.5 * d)
+        r.line(img, r.x0, 0.0, r.x1, 0.0)
         return img
 
     def show(self, frame, fps):

@@ -45,3 +45,24 @@ sph_gym/WaveAbsorb-v0:
   use_sde: true
   sde_sample_freq: 200
   policy_kwargs: "dict(net_arch=[64, 64], log_std_init=-3)"
+# StrokeLimitedAbsorb-v0: a residual on the tuned absorber (agents.registry.TUNED_BASELINES),
+# additive (the optimum departs from the absorber most where the absorber saturates), starting
+# at the absorber (zero_init_action). Trained on the linear backend (--env-kwargs
+# '{"backend": "linear"}', ~1,500 steps/s with PPO's updates) and evaluated in SPH.
+sph_gym/StrokeLimitedAbsorb-v0:
+  n_envs: 1
+  policy: MlpPolicy
+  normalize: true
+  env_wrapper:
+    agents.wrappers.ResidualAction: {base: tuned_absorber, scale: 1.0, kind: add}
+  zero_init_action: true
+  n_steps: 2048
+  batch_size: 256
+  gamma: 0.99
+  gae_lambda: 0.95
+  learning_rate: 3.0e-4
+  ent_coef: 0.0
+  n_epochs: 10
+  use_sde: true
+  sde_sample_freq: 200
+  policy_kwargs: "dict(net_arch=[64, 64], log_std_init=-2)"

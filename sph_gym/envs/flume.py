@@ -14,14 +14,21 @@ import numpy as np
 
 from solver import Simulation, scenes, wavemakers
 from solver.checks import check_choice, check_dim, check_int, check_range
+from solver.modal import LinearTank, ModalSimulation
 from solver.theory import G
 
 from .. import cache
 from ..presets import PRESETS
 
 OBS_ETA_RANGE = (-1.0, 3.0)   # eta/d clip of the observation: a trough to the floor, a splash
+# clip of the surface rate (d eta/dt) / sqrt(g d): a linear wave's is ~ its eta/d
+OBS_RATE_RANGE = 3.0
 
 WALL_GAUGE_DX = 2         # the absorbers' gauge: this many dx in front of the paddle
+
+# what steps the water: the SPH solver, or the linear modal model of a closed tank
+# (solver.modal: potential flow, thousands of env steps per second, for cheap pre-training)
+BACKENDS = ("sph", "linear")
 
 
 class FlumeEnv(gym.Env):
@@ -33,7 +40,9 @@ class FlumeEnv(gym.Env):
                  paddle="piston", absorber=True, absorber_length=None, control_dt=0.05,
                  episode_seconds=10.0, n_bins=32, preset="fast", max_stroke=0.05,
                  max_speed=0.3, max_accel=3.0, settle_seconds=1.0, cache_dir=None,
-                 threads=None, render_width=960, reference_period=1.0, far_paddle=None):
+                 threads=None, render_width=960, reference_period=1.0, far_paddle=None,
+                 backend="sph", linear_modes=32, linear_zeta=0.0, linear_substep=0.01,
+                 observe_rate=False, time_feature=False):
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise ValueError(f"render_mode must be one of {self.metadata['render_modes']} or None, "
                              f"got {render_mode!r}")
@@ -56,6 +65,23 @@ class FlumeEnv(gym.Env):
         if threads is not None:
             check_int("threads", threads, 1)
         check_int("render_width", render_width, 64, 4096)
+        check_choice("backend", backend, BACKENDS)
+        check_int("linear_modes", linear_modes, 1, 4096)
+        check_range("linear_zeta", linear_zeta, 0, 1, hi_open=True)
+        check_range("linear_substep", linear_substep, 1e-4, control_dt)
+        if backend == "linear":
+            # the modal model is a closed 2-D tank with one moving wall: refuse what it lacks
+            if dim != 2:
+                raise ValueError(f"backend='linear' is a 2-D model; dim must be 2, got {dim}")
+            if absorber:
+                raise ValueError("backend='linear' models a closed tank: absorber must be False "
+                                 "(an absorbing zone is not in the modal model)")
+            if far_paddle is not None:
+                raise ValueError("backend='linear' has one moving wall: far_paddle is not modelled")
+            if wm.name not in ("piston", "flap"):
+                raise ValueError(f"backend='linear' knows the piston and the flap, got paddle={paddle!r}")
+        elif (linear_modes, linear_zeta, linear_substep) != (32, 0.0, 0.01):
+            raise ValueError("linear_modes, linear_zeta and linear_substep apply to backend='linear' only")
         if far_paddle is not None and not isinstance(far_paddle, dict):
             try:
                 ok = len(far_paddle) == 2
@@ -67,6 +93,10 @@ class FlumeEnv(gym.Env):
         if isinstance(far_paddle, dict) and "start" in far_paddle:
             raise ValueError("far_paddle's start is the end of the settling (settle_seconds); "
                              "do not give it")
+        for name, flag in (("observe_rate", observe_rate), ("time_feature", time_feature)):
+            if not isinstance(flag, bool):
+                raise ValueError(f"{name} must be True or False, got {flag!r}")
+        self.observe_rate, self.time_feature = observe_rate, time_feature
         self.render_mode = render_mode
         self._render_width = render_width
         pre = PRESETS[preset]
@@ -92,7 +122,12 @@ class FlumeEnv(gym.Env):
                            max_accel=self.max_accel, settle_seconds=float(settle_seconds),
                            reference_period=float(reference_period),
                            far_paddle=None if far_paddle is None else
-                           (dict(far_paddle) if isinstance(far_paddle, dict) else list(far_paddle)))
+                           (dict(far_paddle) if isinstance(far_paddle, dict) else list(far_paddle)),
+                           backend=backend)
+        if backend == "linear":
+            self.config.update(linear_modes=linear_modes, linear_zeta=float(linear_zeta),
+                               linear_substep=float(linear_substep))
+        self.backend = backend
         self.scene = scenes.wave_machine(
             dim=dim, dx=dx, depth=depth, length=length, width=width if dim == 3 else None,
             paddle=paddle, period=reference_period, stroke=2 * max_stroke, absorber=absorber,
@@ -101,10 +136,20 @@ class FlumeEnv(gym.Env):
             probes=(), far_paddle=None if far_paddle is None else
             (dict(far_paddle, start=float(settle_seconds)) if isinstance(far_paddle, dict) else
              (float(far_paddle[0]), float(far_paddle[1]), float(settle_seconds))))
-        self.sim = Simulation(self.scene, threads=threads)
-        # seconds of the first force evaluation: compile time, or ~0.1 s from Numba's cache
-        self.first_call_seconds = self.sim.first_call_seconds
-        self._settled = cache.settle(self.sim, float(settle_seconds), cache_dir)
+        if backend == "sph":
+            self.sim = Simulation(self.scene, threads=threads)
+            # seconds of the first force evaluation: compile time, or ~0.1 s from Numba's cache
+            self.first_call_seconds = self.sim.first_call_seconds
+            self._settled = cache.settle(self.sim, float(settle_seconds), cache_dir)
+        else:
+            ph = self.scene.physics
+            self.tank = LinearTank(length, depth, paddle, n_modes=linear_modes, zeta=linear_zeta,
+                                   g=ph.g, rho=ph.rho0)
+            wall = self.scene.planes[[pl.name for pl in self.scene.planes].index("paddle")].motion
+            self.sim = ModalSimulation(self.tank, wall, lever=lever, max_substep=linear_substep,
+                                       scene=self.scene)
+            self.first_call_seconds = 0.0
+            self._settled = self.sim.snapshot()   # the model's still tank is exact: no settling
         self._t0 = self.sim.time
         self.x_edges = np.linspace(0.0, self.length, n_bins + 1)
         self.x_centres = 0.5 * (self.x_edges[1:] + self.x_edges[:-1])
@@ -115,9 +160,14 @@ class FlumeEnv(gym.Env):
         self._renderer = None
         self.action_space = gym.spaces.Box(-1.0, 1.0, shape=(1,), dtype=np.float32)
         n_task = len(self._task_bounds()[0])
-        lo = np.concatenate([np.full(n_bins, OBS_ETA_RANGE[0]), [-1.0, -1.0], self._task_bounds()[0]])
-        hi = np.concatenate([np.full(n_bins, OBS_ETA_RANGE[1]), [1.0, 1.0], self._task_bounds()[1]])
-        assert len(lo) == n_bins + 2 + n_task
+        nr = n_bins if observe_rate else 0
+        nt = 1 if time_feature else 0
+        lo = np.concatenate([np.full(n_bins, OBS_ETA_RANGE[0]), np.full(nr, -OBS_RATE_RANGE),
+                             [-1.0, -1.0], np.zeros(nt), self._task_bounds()[0]])
+        hi = np.concatenate([np.full(n_bins, OBS_ETA_RANGE[1]), np.full(nr, OBS_RATE_RANGE),
+                             [1.0, 1.0], np.ones(nt), self._task_bounds()[1]])
+        assert len(lo) == n_bins + nr + 2 + nt + n_task
+        self._eta_prev = np.zeros(n_bins)
         self.observation_space = gym.spaces.Box(lo.astype(np.float32), hi.astype(np.float32),
                                                 dtype=np.float32)
         self._last_action = 0.0
@@ -146,6 +196,7 @@ class FlumeEnv(gym.Env):
         self._last_action = 0.0
         self._substeps = 0
         self._reset_task(options or {})
+        self._eta_prev = None
         return self._obs(), self._info()
 
     def step(self, action):
@@ -199,9 +250,21 @@ class FlumeEnv(gym.Env):
         return self.elevation(WALL_GAUGE_DX * self.scene.dx)
 
     def _obs(self):
-        eta = self.heights() / self.depth
+        eta_m = self.heights()
+        eta = eta_m / self.depth
+        parts = [eta]
+        if self.observe_rate:
+            # the surface's rate over the last interval (zero at reset): with the elevations
+            # it gives the modes' phases, which one height field alone does not
+            prev = eta_m if self._eta_prev is None else self._eta_prev
+            parts.append((eta_m - prev) / self.dt / math.sqrt(G * self.depth))
+        self._eta_prev = eta_m
         xw, vw = self.wall()
-        obs = np.concatenate([eta, [xw / self.max_stroke, vw / self.max_speed], self._task_obs()])
+        parts.append([xw / self.max_stroke, vw / self.max_speed])
+        if self.time_feature:
+            parts.append([min(self.time / self.episode_seconds, 1.0)])
+        parts.append(self._task_obs())
+        obs = np.concatenate(parts)
         return np.clip(obs, self.observation_space.low, self.observation_space.high).astype(np.float32)
 
     def _info(self):

@@ -11,6 +11,9 @@ from .flume import FlumeEnv
 DISTURBANCES = ("slosh", "hump", "paddle")
 # what the far paddle of the "paddle" disturbance makes (solver.wavegen)
 INCIDENT_MOTIONS = ("sine", "second_order", "jonswap", "pierson_moskowitz")
+# "surface": the surface's potential energy (WaveAbsorb-v0); "wave_energy": the waves' total
+# energy above the still tank, kinetic included and the mean level's offset left out
+REWARDS = ("surface", "wave_energy")
 HUMP_MODES = 8            # sloshing modes the "hump" is decomposed on
 HUMP_CENTRE = (0.3, 0.9)  # range of the hump's centre, fractions of the tank length
 
@@ -78,13 +81,34 @@ class WaveAbsorbEnv(FlumeEnv):
 
     def __init__(self, render_mode=None, *, disturbance="slosh", amplitude_range=(0.03, 0.08),
                  depth=0.3, length=None, incident_height=None, incident_period=None,
-                 incident_motion="sine", **kwargs):
+                 incident_motion="sine", reward="surface", modes=(1, 2, 3), **kwargs):
+        # what made this env, so that its linear twin (sph_gym.bound) can be built alike
+        self.init_kwargs = dict(render_mode=render_mode, disturbance=disturbance,
+                                amplitude_range=amplitude_range, depth=depth, length=length,
+                                incident_height=incident_height, incident_period=incident_period,
+                                incident_motion=incident_motion, reward=reward, modes=modes,
+                                **kwargs)
         check_choice("disturbance", disturbance, DISTURBANCES)
+        check_choice("reward", reward, REWARDS)
+        self.reward_kind = reward
         ar = tuple(float(a) for a in amplitude_range)
         if len(ar) != 2 or not (0 < ar[0] <= ar[1] <= 0.15):
             raise ValueError(f"amplitude_range must be (a_min, a_max) with 0 < a_min <= a_max <= 0.15 "
                              f"(fractions of depth), got {amplitude_range!r}")
+        try:
+            modes = tuple(int(n) for n in modes)
+        except (TypeError, ValueError):
+            modes = ()
+        if not modes or min(modes) < 1 or max(modes) > 32:
+            raise ValueError(f"modes must be a non-empty sequence of sloshing modes in [1, 32] "
+                             f"(the 'slosh' disturbance draws one), got {self.init_kwargs['modes']!r}")
+        if disturbance != "slosh" and modes != (1, 2, 3):
+            raise ValueError("modes applies to disturbance='slosh' only")
+        self.modes = modes
         check_range("depth", depth, 0.02, 5.0)
+        if disturbance == "paddle" and kwargs.get("backend", "sph") == "linear":
+            raise ValueError("disturbance='paddle' needs the far paddle, which backend='linear' "
+                             "does not model; use 'slosh' or 'hump' with the linear backend")
         length = 4.0 * depth if length is None else length
         self.disturbance, self.amplitude_range = disturbance, ar
         far = None
@@ -121,14 +145,9 @@ class WaveAbsorbEnv(FlumeEnv):
     def _reset_task(self, options):
         rng = self.np_random
         ph = self.scene.physics
-        x_all = self.sim.state.x
-        x = x_all[:, 0]
-        z = x_all[:, -1]
         d, L = self.depth, self.length
         amp = options.get("amplitude")
         amp = float(rng.uniform(*self.amplitude_range)) * d if amp is None else float(amp)
-        u = np.zeros_like(x)
-        w = np.zeros_like(x)
         if self.disturbance == "paddle":
             # still tank; the far paddle starts now. E_0: the incident regular wave filling the
             # tank, rho g H^2 / 8 per unit area (its surface energy is half of that)
@@ -142,41 +161,74 @@ class WaveAbsorbEnv(FlumeEnv):
                 self.e0 = ph.rho0 * ph.g * H * H / 8.0 * self.length * self.scene.width
             self._disturbance_info = {"incident_height": H, "incident_period": self.incident_period,
                                       "incident_motion": self.incident_motion}
-            self._e_s = self._surface_energy()
+            self._e_s = self._energy()
             return
+        # the disturbance as sloshing modes {n: amplitude}, each eta_n = a_n cos(k_n x) sin(w_n t)
         if self.disturbance == "slosh":
             n = options.get("mode")
-            n = int(rng.integers(1, 4)) if n is None else int(n)
+            n = int(self.modes[rng.integers(len(self.modes))]) if n is None else int(n)
             if n < 1:
                 raise ValueError(f"options mode must be >= 1, got {n}")
-            u, w = self._mode_velocity(x, z, n, amp)
+            modes = {n: amp}
             self._disturbance_info = {"mode": n, "amplitude": amp}
         else:
             xc = options.get("centre")
             xc = float(rng.uniform(*HUMP_CENTRE)) * L if xc is None else float(xc)
             xs = np.linspace(0, L, 400)
             hump = amp * np.exp(-((xs - xc) / d) ** 2)
-            for n in range(1, HUMP_MODES + 1):
-                a_n = 2.0 / L * np.trapezoid(hump * np.cos(n * math.pi * xs / L), xs)
+            modes = {n: 2.0 / L * np.trapezoid(hump * np.cos(n * math.pi * xs / L), xs)
+                     for n in range(1, HUMP_MODES + 1)}
+            self._disturbance_info = {"centre": xc, "amplitude": amp}
+        ph_e0 = 0.25 * ph.rho0 * ph.g * L * self.scene.width * sum(a * a for a in modes.values())
+        if self.backend == "linear":
+            if max(modes) > self.tank.n_modes:
+                raise ValueError(f"the disturbance needs mode {max(modes)}; linear_modes must be "
+                                 f">= {max(modes)}, got {self.tank.n_modes}")
+            for n, a_n in modes.items():
+                self.tank.standing_mode(n, a_n)
+            # the model's energy is exact: the flat surface's kinetic energy
+            self.e0 = max(self.tank.wave_energy() * self.scene.width, 1e-12)
+        else:
+            x_all = self.sim.state.x
+            x, z = x_all[:, 0], x_all[:, -1]
+            u = np.zeros_like(x)
+            w = np.zeros_like(x)
+            for n, a_n in modes.items():
                 du, dw = self._mode_velocity(x, z, n, a_n)
                 u += du
                 w += dw
-            self._disturbance_info = {"centre": xc, "amplitude": amp}
-        v = np.zeros((self.sim.n, self.dim))
-        v[:, 0] = u
-        v[:, -1] = w
-        self.sim.set_velocity(v)
-        self.e0 = max(0.5 * self.sim.mass * float(np.sum(u * u + w * w)), 1e-12)
-        self._e_s = self._surface_energy()
+            v = np.zeros((self.sim.n, self.dim))
+            v[:, 0] = u
+            v[:, -1] = w
+            self.sim.set_velocity(v)
+            self.e0 = max(0.5 * self.sim.mass * float(np.sum(u * u + w * w)), 1e-12)
+        if self.reward_kind == "wave_energy":
+            # linear theory's energy of the disturbance, the same for both backends (the SPH
+            # particles' kinetic energy is 2-9 % below it, a mode-dependent scale)
+            self.e0 = max(ph_e0, 1e-12)
+        self._e_s = self._energy()
 
-    def _surface_energy(self):
+    def _surface_energy(self, remove_mean=False):
         eta = self.heights()
+        if remove_mean:
+            eta = eta - eta.mean()
         dxb = self.length / self.n_bins
         ph = self.scene.physics
         return 0.5 * ph.rho0 * ph.g * float(np.sum(eta * eta)) * dxb * self.scene.width
 
+    def _energy(self):
+        """The energy the reward counts (J per m of span in 2-D)."""
+        if self.reward_kind == "surface":
+            return self._surface_energy()
+        if self.backend == "linear":
+            return self.tank.wave_energy() * self.scene.width
+        # SPH: the particles' kinetic energy and the surface's potential energy about its mean
+        # (the wall's displacement raises the mean level; that is not a wave)
+        v = self.sim.particles.v
+        return 0.5 * self.sim.mass * float(np.sum(v * v)) + self._surface_energy(remove_mean=True)
+
     def _after_step(self):
-        self._e_s = self._surface_energy()
+        self._e_s = self._energy()
 
     def _reward(self, a):
         return -min(self._e_s / self.e0, 4.0)
@@ -188,6 +240,74 @@ class WaveAbsorbEnv(FlumeEnv):
         return np.array([min(self._e_s / self.e0, 4.0)])
 
     def _task_info(self):
-        return {"surface_energy": self._e_s, "initial_energy": self.e0,
+        surface = self._e_s if self.reward_kind == "surface" else self._surface_energy()
+        return {"energy": self._e_s, "surface_energy": surface, "initial_energy": self.e0,
                 **getattr(self, "_disturbance_info", {})}
 
+
+
+class StrokeLimitedAbsorbEnv(WaveAbsorbEnv):
+    """
+    ## Description
+    WaveAbsorb with a short stroke: a closed 2-D SPH tank 8 depths long (0.3 m x 2.4 m) sloshing
+    in its first mode (a long wave, k d = 0.39, period 2.9 s) of amplitude 5-8 % of the depth,
+    and an absorbing wall whose stroke is +-10 mm -- a quarter of what the classic linear absorber
+    asks for. The linear absorber saturates at the end of its stroke and stalls there; the
+    optimum (``sph_gym.bound``) moves the wall in phase with the wave while keeping it inside
+    its stroke, and takes out 17-24 % more energy than the best-tuned linear absorber in
+    linear theory. Here there is room for a learned controller.
+
+    ## Action Space
+    ``Box(-1, 1, (1,), float32)``: the wall's velocity command as a fraction of ``max_speed``
+    (0.3 m/s), ramped over the control interval within ``max_accel`` (3 m/s^2) and the stroke
+    +-``max_stroke`` (0.01 m; the wall brakes to stop at its ends).
+
+    ## Observation Space
+    ``Box(float32)`` of ``2 n_bins + 4`` values (n_bins = 32):
+
+    | index | observation | range |
+    |---|---|---|
+    | 0 ... n_bins-1 | surface elevation eta/d per bin | [-1, 3] |
+    | n_bins ... 2 n_bins-1 | surface rate (d eta/dt) / sqrt(g d) over the last interval (0 at reset) | [-3, 3] |
+    | 2 n_bins | wall position / max_stroke | [-1, 1] |
+    | 2 n_bins + 1 | wall velocity / max_speed | [-1, 1] |
+    | 2 n_bins + 2 | time / episode_seconds | [0, 1] |
+    | 2 n_bins + 3 | wave energy / E_0 | [0, 4] |
+
+    With the rate the observation carries the modes' phases (a height field alone does not).
+
+    ## Rewards
+    ``r = -min(E / E_0, 4)``: E the waves' total energy above the still tank (SPH: the particles'
+    kinetic energy plus the surface's potential energy about its mean level, so that the wall's
+    displacement, which raises the mean level, is not counted; linear backend: the modes'
+    energy with the wall stopped); ``E_0`` the disturbance's energy in linear theory,
+    rho g L a^2 / 4 per metre of span. -1 per step for the untouched (undamped) mode.
+
+    ## Starting State
+    The settled still tank with the velocity field of mode 1 (``modes``), flat and rising,
+    amplitude a ~ U(0.05, 0.08) x depth; ``reset(options={"mode": 1, "amplitude": a})``.
+
+    ## Episode End
+    ``truncated`` after 10 s (200 steps); never ``terminated``.
+
+    ## Arguments
+    Those of ``WaveAbsorbEnv``, with these defaults: ``length`` 8 x depth, ``max_stroke`` 0.01,
+    ``modes`` (1,), ``amplitude_range`` (0.05, 0.08), ``reward`` "wave_energy",
+    ``observe_rate`` and ``time_feature`` True. ``backend="linear"`` runs the same task on the
+    linear modal model (``solver.modal``; thousands of steps per second) for pre-training.
+
+    ## Example
+        >>> import gymnasium as gym, sph_gym
+        >>> from sph_gym.bound import optimal_control_bound
+        >>> env = gym.make("sph_gym/StrokeLimitedAbsorb-v0", backend="linear")
+        >>> obs, info = env.reset(seed=0)
+        >>> optimal_control_bound(env, seed=0).value      # the best return the model allows
+    """
+
+    def __init__(self, render_mode=None, *, depth=0.3, length=None, max_stroke=0.01, modes=(1,),
+                 amplitude_range=(0.05, 0.08), reward="wave_energy", observe_rate=True,
+                 time_feature=True, **kwargs):
+        length = 8.0 * depth if length is None else length
+        super().__init__(render_mode, depth=depth, length=length, max_stroke=max_stroke,
+                         modes=modes, amplitude_range=amplitude_range, reward=reward,
+                         observe_rate=observe_rate, time_feature=time_feature, **kwargs)

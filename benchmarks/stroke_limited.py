@@ -1,0 +1,158 @@
+"""The stroke-limited absorber (sph_gym/StrokeLimitedAbsorb-v0): tune its classic baseline,
+then the table of returns and normalised scores against the optimal-control bound.
+
+    python benchmarks/stroke_limited.py tune  [--seeds 0-19]
+    python benchmarks/stroke_limited.py table [--episodes 30] [--seed 1000] [--backend linear sph]
+        [--d-over-dx 10] [--model runs/.../best_model.zip ...] [--out benchmarks/results]
+
+``tune``: a grid over the absorber U = -gain_factor sqrt(g/d) eta_wall - X / drift_time
+(``agents.baselines.Awas`` toward still water; drift_time 0 = no re-centring) on the linear
+backend, seeds apart from the evaluation's; prints the grid and the best cell (what
+``agents.registry.TUNED_BASELINES`` holds).
+``table``: on the held-out seeds, per backend (and SPH resolution): the bound (linear model),
+the bound's motion played open loop, the tuned absorber, the linear absorber, zero, and any
+``--model`` (SB3 zip; its folder's config.json says its wrapper): mean return with its 95 %
+interval, and the normalised score s = (R - R_tuned) / (R_bound - R_tuned) per seed, paired.
+Writes stroke_limited_<backend>_<d>.csv and appends to stroke_limited.md.
+"""
+import argparse
+import csv
+import math
+import os
+import time
+
+import numpy as np
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ENV_ID = "sph_gym/StrokeLimitedAbsorb-v0"
+
+
+def ci(x):
+    from scipy import stats
+    x = np.asarray(x, float)
+    if len(x) < 2:
+        return float(x.mean()), float("nan")
+    return float(x.mean()), float(stats.t.ppf(0.975, len(x) - 1) * x.std(ddof=1) / math.sqrt(len(x)))
+
+
+def seeds_arg(s):
+    if "-" in s:
+        a, b = s.split("-")
+        return list(range(int(a), int(b) + 1))
+    return [int(v) for v in s.split(",")]
+
+
+def make(backend, d_over_dx=None):
+    import gymnasium as gym
+
+    import sph_gym  # noqa: F401
+    kw = {"backend": backend}
+    if backend == "sph" and d_over_dx:
+        kw["dx"] = 0.3 / d_over_dx
+    return gym.make(ENV_ID, **kw)
+
+
+def tune(args):
+    from agents.baselines import Awas, rollout
+    env = make("linear")
+    sq = math.sqrt(9.81 / 0.3)
+    gains = [0.2, 0.25, 0.3, 0.35, 0.4, 0.45, 0.5, 0.6]
+    taus = [0.0, 1.0, 2.0, 3.0, 4.0, 6.0, 8.0]
+    grid = {}
+    t0 = time.perf_counter()
+    for g in gains:
+        for tau in taus:
+            pol = Awas(env, gain=g * sq, drift_time=tau)
+            grid[(g, tau)] = float(np.mean([rollout(env, pol, seed=s)[0] for s in args.seeds]))
+    print(f"mean return on seeds {args.seeds[0]}-{args.seeds[-1]} (linear backend), "
+          f"{time.perf_counter() - t0:.0f} s")
+    print("gain_factor \\ drift_time | " + " | ".join(f"{t:g}" for t in taus))
+    for g in gains:
+        print(f"{g:g} | " + " | ".join(f"{grid[(g, t)]:.2f}" for t in taus))
+    best = max(grid, key=grid.get)
+    print(f"best: gain_factor {best[0]}, drift_time {best[1]}: {grid[best]:.3f}")
+
+
+def load_model(path, env):
+    """(policy, the env it acts on): a trained model wrapped as in training."""
+    from agents.evaluate import load_agent, wrap_for
+    agent, cfg, _ = load_agent(path)
+    if cfg["env"] != ENV_ID:
+        raise SystemExit(f"{path} was trained on {cfg['env']}, not {ENV_ID}")
+    return agent, wrap_for(cfg, env)
+
+
+def table(args):
+    from agents.baselines import LinearAbsorber, PlayedMotion, TunedAbsorber, Zero, rollout
+    from sph_gym.bound import optimal_control_bound
+    seeds = list(range(args.seed, args.seed + args.episodes))
+    lin = make("linear")
+    bounds = {}
+    t0 = time.perf_counter()
+    for s in seeds:
+        bounds[s] = optimal_control_bound(lin, seed=s)
+    t_bound = (time.perf_counter() - t0) / len(seeds)
+    print(f"bounds: {t_bound:.1f} s each; max E/E0 on the optima "
+          f"{max(b.max_energy_ratio for b in bounds.values()):.2f} (the clip at 4 inactive)")
+    os.makedirs(args.out, exist_ok=True)
+    md = [f"\n## {time.strftime('%Y-%m-%d %H:%M')}: seeds {seeds[0]}-{seeds[-1]}\n"]
+    for backend in args.backend:
+        for dd in (args.d_over_dx if backend == "sph" else [None]):
+            env = make(backend, dd)
+            pols = {"bound motion (open loop)": None, "tuned_absorber": TunedAbsorber(env),
+                    "linear_absorber": LinearAbsorber(env), "zero": Zero(env)}
+            envs = {}
+            for mp in args.model:
+                name = os.path.basename(os.path.dirname(os.path.abspath(mp)))
+                pols[name], envs[name] = load_model(mp, make(backend, dd))
+            R = {name: [] for name in pols}
+            t0 = time.perf_counter()
+            for s in seeds:
+                for name, pol in pols.items():
+                    if pol is None:
+                        b = bounds[s]
+                        pol = PlayedMotion(env, b.velocity, b.substeps)
+                    R[name].append(rollout(envs.get(name, env), pol, seed=s)[0])
+            wall = time.perf_counter() - t0
+            Rb = np.array([bounds[s].value for s in seeds])
+            Rt = np.array(R["tuned_absorber"])
+            label = backend if dd is None else f"sph d/{dd}"
+            md.append(f"\n### {label} ({wall:.0f} s)\n")
+            md.append("| policy | return (mean ± 95 %) | s vs tuned absorber (mean ± 95 %) |")
+            md.append("|---|---|---|")
+            m, h = ci(Rb)
+            md.append(f"| bound (linear model) | {m:.2f} ± {h:.2f} | 1 |")
+            for name, r in R.items():
+                r = np.asarray(r)
+                m, h = ci(r)
+                sm, sh = ci((r - Rt) / (Rb - Rt))
+                md.append(f"| {name} | {m:.2f} ± {h:.2f} | {sm:.3f} ± {sh:.3f} |")
+            tag = backend if dd is None else f"sph_{dd}"
+            with open(os.path.join(args.out, f"stroke_limited_{tag}.csv"), "w", newline="") as f:
+                w = csv.writer(f)
+                w.writerow(["seed", "bound"] + list(R))
+                for i, s in enumerate(seeds):
+                    w.writerow([s, f"{Rb[i]:.6f}"] + [f"{R[n][i]:.6f}" for n in R])
+            print("\n".join(md[-(len(R) + 4):]))
+    with open(os.path.join(args.out, "stroke_limited.md"), "a") as f:
+        f.write("\n".join(md) + "\n")
+
+
+def main(argv=None):
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    sub = p.add_subparsers(dest="cmd", required=True)
+    t = sub.add_parser("tune")
+    t.add_argument("--seeds", type=seeds_arg, default=list(range(20)))
+    b = sub.add_parser("table")
+    b.add_argument("--episodes", type=int, default=30)
+    b.add_argument("--seed", type=int, default=1000)
+    b.add_argument("--backend", nargs="+", default=["linear", "sph"], choices=["linear", "sph"])
+    b.add_argument("--d-over-dx", type=int, nargs="+", default=[10])
+    b.add_argument("--model", nargs="*", default=[])
+    b.add_argument("--out", default=os.path.join(HERE, "results"))
+    args = p.parse_args(argv)
+    tune(args) if args.cmd == "tune" else table(args)
+
+
+if __name__ == "__main__":
+    main()

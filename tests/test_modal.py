@@ -1,0 +1,236 @@
+"""The linear modal model of the tank (solver.modal), the environments' linear backend and the
+optimal-control bound (sph_gym.bound): against closed-form theory, against the SPH backend,
+and the bound checked where it can be computed another way."""
+import math
+
+import gymnasium as gym
+import numpy as np
+import pytest
+
+import sph_gym  # noqa: F401
+from agents.baselines import Awas, LinearAbsorber, TunedAbsorber, Zero, rollout
+from solver import theory
+from solver.modal import LinearTank, ModalSimulation
+from solver.motion import Commanded
+from sph_gym.bound import optimal_control_bound, replay
+
+
+@pytest.mark.parametrize("paddle", ["piston", "flap"])
+@pytest.mark.parametrize("period", [0.8, 2.0])
+def test_modal_wavemaker_gives_biesel_height(paddle, period):
+    """A sine wall in a tank long enough that nothing returns within the record: the wave
+    height three depths out is Biesel's H/S (the model's coupling c_n is the wavemaker theory
+    of a semi-infinite flume) within 1 %."""
+    d, L, S = 0.3, 60.0, 0.02
+    tank = LinearTank(L, d, paddle, n_modes=3000)
+    w, h = 2 * math.pi / period, period / 200
+    eta, t = [], 0.0
+    for _ in range(int(8 * period / h)):
+        t += h
+        r, dr = (t / (2 * period), 1 / (2 * period)) if t < 2 * period else (1.0, 0.0)
+        tank.step(h, 0.5 * S * (r * w * math.cos(w * t) + dr * math.sin(w * t)))
+        if t > 5 * period:
+            eta.append(float(tank.elevation(3 * d)))
+    ratio = (max(eta) - min(eta)) / S
+    assert ratio == pytest.approx(theory.biesel_ratio(paddle, period, d), rel=0.01)
+
+
+def test_modal_free_modes_periods_energy_and_volume():
+    tank = LinearTank(1.2, 0.3, "piston", n_modes=8)
+    for n in (1, 2, 3):   # closed-form sloshing periods
+        assert 2 * math.pi / tank.omega[n - 1] == pytest.approx(
+            theory.standing_wave_period(1.2, 0.3, n), rel=1e-12)
+    tank.standing_mode(2, 0.01)
+    e0 = tank.wave_energy()
+    assert e0 == pytest.approx(0.25 * 1000 * 9.81 * 1.2 * 0.01 ** 2, rel=1e-12)
+    T2 = 2 * math.pi / tank.omega[1]
+    for _ in range(400):            # one period in 400 steps, wall at rest: energy kept
+        tank.step(T2 / 400, 0.0)
+    assert tank.wave_energy() == pytest.approx(e0, rel=1e-10)
+    assert tank.a[1] == pytest.approx(0.0, abs=1e-12)
+    # the wall pushes in the volume X d: the mean level rises by X d / L
+    tank.step(0.1, 0.05)
+    tank.step(0.1, 0.0)
+    x = np.linspace(0, 1.2, 20001)
+    assert np.trapezoid(tank.elevation(x), x) == pytest.approx(tank.X * 0.3, rel=1e-6)
+    # damping: a mode's energy decays as exp(-2 zeta w t)
+    damped = LinearTank(1.2, 0.3, "flap", n_modes=4, zeta=0.01)
+    damped.standing_mode(1, 0.01)
+    e1 = damped.wave_energy()
+    T1 = 2 * math.pi / damped.omega[0]
+    for _ in range(100):
+        damped.step(T1 / 100, 0.0)
+    assert damped.wave_energy() / e1 == pytest.approx(math.exp(-2 * 0.01 * 2 * math.pi), rel=1e-3)
+
+
+def test_interval_map_is_the_step():
+    tank = LinearTank(2.4, 0.3, "flap", n_modes=16, zeta=0.005)
+    tank.adot[0], tank.a[3], tank.U, tank.X = 0.05, 0.01, 0.02, 0.003
+    s0 = tank.state_vector()
+    A, Bu, Xs = tank.interval_map(0.01, 5)
+    u = np.random.default_rng(0).normal(size=5) * 0.1
+    X = []
+    for v in u:
+        tank.step(0.01, v)
+        X.append(tank.X)
+    assert np.abs(A @ s0 + Bu @ u - tank.state_vector()).max() < 1e-15
+    assert np.abs(Xs @ np.concatenate([s0, u]) - X).max() < 1e-15
+
+
+def test_modal_simulation_and_errors():
+    wall = Commanded(0.05, 0.3, 3.0)
+    sim = ModalSimulation(LinearTank(1.2, 0.3), wall, max_substep=0.01)
+    sim.command_wall(0.2, 0.05)
+    assert sim.advance(0.05) == 5
+    x, v, _ = sim.wall_state()
+    # 3 m/s^2 for 0.05 s caps the ramp toward 0.2 m/s at 0.15 m/s
+    assert v == pytest.approx(0.15) and sim.tank.U == pytest.approx(0.15)
+    snap = sim.snapshot()
+    sim.advance(0.3)
+    sim.restore(snap)
+    assert sim.time == pytest.approx(0.05) and sim.wall_state()[1] == pytest.approx(0.15)
+    with pytest.raises(ValueError, match="paddle must be one of"):
+        LinearTank(1.2, 0.3, "wedge")
+    with pytest.raises(ValueError, match="zeta must be in"):
+        LinearTank(1.2, 0.3, zeta=-0.1)
+    with pytest.raises(ValueError, match="n_modes"):
+        LinearTank(1.2, 0.3, n_modes=0)
+
+
+def _traces(backend, policy, n, options):
+    env = gym.make("sph_gym/StrokeLimitedAbsorb-v0", backend=backend)
+    pol = policy(env)
+    obs, info = env.reset(seed=0, options=options)
+    pol.reset(obs, info)
+    e = env.unwrapped
+    H, R = [], []
+    for _ in range(n):
+        obs, r, _, _, info = env.step(pol(obs, info))
+        H.append(e.heights())
+        R.append(r)
+    B = np.cos(math.pi * e.x_centres / e.length)
+    return 2 * np.array(H) @ B / len(B), np.array(R), info
+
+
+@pytest.mark.parametrize("policy", [Zero, TunedAbsorber])
+def test_linear_backend_follows_sph(policy):
+    """The same episode (mode 1, a = 0.02 m, 1.5 s) on both backends at d/10: the mode's
+    amplitude within 8 % rms (measured 3-5 %: SPH's period is ~2 % long at d/10) and the
+    return within 3 % (measured 0.2-1.7 %)."""
+    opts = {"mode": 1, "amplitude": 0.02}
+    a_sph, r_sph, i_sph = _traces("sph", policy, 30, opts)
+    a_lin, r_lin, i_lin = _traces("linear", policy, 30, opts)
+    assert np.sqrt(np.mean((a_sph - a_lin) ** 2)) < 0.08 * np.sqrt(np.mean(a_lin ** 2))
+    assert r_sph.sum() == pytest.approx(r_lin.sum(), rel=0.03)
+    assert i_sph["initial_energy"] == pytest.approx(i_lin["initial_energy"], rel=1e-12)
+
+
+def test_stroke_limited_env_spec():
+    env = gym.make("sph_gym/StrokeLimitedAbsorb-v0", backend="linear")
+    e = env.unwrapped
+    nb = e.n_bins
+    assert env.observation_space.shape == (2 * nb + 4,)
+    obs, info = env.reset(seed=3)
+    assert info["mode"] == 1 and 0.05 * 0.3 <= info["amplitude"] <= 0.08 * 0.3
+    # E_0 is linear theory's rho g L a^2 / 4; the untouched mode costs 1 per step
+    assert info["initial_energy"] == pytest.approx(0.25 * 1000 * 9.81 * 2.4 * info["amplitude"] ** 2)
+    assert np.all(obs[nb:2 * nb] == 0) and obs[2 * nb + 2] == 0
+    eta0 = e.heights().copy()
+    obs, r, _, _, info = env.step(np.zeros(1, np.float32))
+    assert r == pytest.approx(-1.0, abs=1e-9)
+    rate = (e.heights() - eta0) / e.dt / math.sqrt(9.81 * 0.3)
+    assert np.allclose(obs[nb:2 * nb], rate, atol=1e-6)
+    assert obs[2 * nb + 2] == pytest.approx(e.dt / e.episode_seconds)
+    # a wall standing at an offset raises the mean level by X d / L: the surface reward of
+    # WaveAbsorb-v0 counts that, the wave energy does not
+    env.reset(seed=3)
+    e.tank.adot[:] = 0.0
+    e.tank.X = 0.01
+    assert e._energy() == 0.0
+    assert e._surface_energy() == pytest.approx(0.5 * 1000 * 9.81 * 2.4 * (0.01 * 0.3 / 2.4) ** 2)
+
+
+def test_linear_backend_refusals():
+    with pytest.raises(ValueError, match="absorber must be False"):
+        gym.make("sph_gym/WaveMachine-v0", backend="linear")
+    with pytest.raises(ValueError, match="disturbance='paddle'"):
+        gym.make("sph_gym/WaveAbsorb-v0", backend="linear", disturbance="paddle")
+    with pytest.raises(ValueError, match="2-D model"):
+        gym.make("sph_gym/WaveAbsorb-v0", backend="linear", dim=3)
+    with pytest.raises(ValueError, match="apply to backend='linear' only"):
+        gym.make("sph_gym/WaveAbsorb-v0", linear_zeta=0.01)
+    with pytest.raises(ValueError, match="backend must be one of"):
+        gym.make("sph_gym/WaveAbsorb-v0", backend="fem")
+    with pytest.raises(ValueError, match="modes must be"):
+        gym.make("sph_gym/WaveAbsorb-v0", backend="linear", modes=(0,))
+    with pytest.raises(ValueError, match="tuned settings"):
+        TunedAbsorber(gym.make("sph_gym/WaveAbsorb-v0", backend="linear"))
+
+
+def _short(**kw):
+    return gym.make("sph_gym/StrokeLimitedAbsorb-v0", backend="linear", episode_seconds=3.0, **kw)
+
+
+def test_bound_bounds_every_policy_of_the_model():
+    """The QP's optimum, replayed through the backend's own stepping, is its value; and it is
+    above every policy the backend can run: the classic absorbers over a grid of gains, the
+    zero action, and random commands (each a feasible point of the QP)."""
+    env = _short()
+    b = optimal_control_bound(env, seed=5)
+    assert "Solved" in b.status and b.max_energy_ratio < 4
+    assert replay(env, b, seed=5) == pytest.approx(b.value, abs=1e-6)
+    others = [rollout(env, Zero(env), seed=5)[0]]
+    others += [rollout(env, Awas(env, gain=g * math.sqrt(9.81 / 0.3), drift_time=t), seed=5)[0]
+               for g in (0.2, 0.35, 0.6, 1.0) for t in (0.0, 2.0)]
+    rng = np.random.default_rng(0)
+
+    class Random:
+        def reset(self, obs=None, info=None):
+            pass
+
+        def __call__(self, obs, info):
+            return rng.uniform(-1, 1, 1).astype(np.float32)
+
+    others += [rollout(env, Random(), seed=5)[0] for _ in range(5)]
+    assert b.value > max(others)
+    # the stroke binds: the same episode with a 10x longer stroke does better
+    assert optimal_control_bound(_short(max_stroke=0.1), seed=5).value > b.value + 0.5
+
+
+def test_bound_matches_a_dense_formulation():
+    """The same QP on a short episode written another way -- the objective from the response
+    of each input by simulation, the limits as dense inequalities -- and solved by another
+    solver (scipy's SLSQP): the same optimum. The limits bind (the optimum rides the
+    acceleration and speed limits)."""
+    from scipy.optimize import minimize
+    env = gym.make("sph_gym/WaveAbsorb-v0", backend="linear", episode_seconds=0.5, linear_modes=8)
+    opts = {"mode": 2, "amplitude": 0.01}
+    b = optimal_control_bound(env, seed=0, options=opts)
+    e = env.unwrapped
+    M, h = b.n_steps * b.substeps, b.substep
+    w = math.sqrt(0.5 * 1000 * 9.81 * e.scene.width * e.length / e.n_bins)
+
+    def outputs(u):            # every interval end's bin elevations, weighted
+        e.reset(seed=0, options=opts)
+        tr = e.tank.transition(h)
+        rows = []
+        for k in range(b.n_steps):
+            for j in range(b.substeps):
+                e.tank.step(h, float(u[k * b.substeps + j]), tr)
+            rows.append(w * e.heights())
+        return np.concatenate(rows) / math.sqrt(e.e0)
+
+    f = outputs(np.zeros(M))
+    G = np.stack([outputs(np.eye(M)[i]) - f for i in range(M)], axis=1)
+    D = np.eye(M) - np.eye(M, k=-1)                       # u_j - u_{j-1}, u_0 = 0
+    T = h * (np.tril(np.ones((M, M))) - 0.5 * np.eye(M))  # trapezoidal X_j
+    cons = [{"type": "ineq", "fun": lambda u, A=A, c=c: c - A @ u, "jac": lambda u, A=A: -A}
+            for A, c in ((D, e.max_accel * h), (-D, e.max_accel * h),
+                         (T, e.max_stroke), (-T, e.max_stroke))]
+    res = minimize(lambda u: float(np.sum((G @ u + f) ** 2)), np.zeros(M),
+                   jac=lambda u: 2 * G.T @ (G @ u + f), method="SLSQP", constraints=cons,
+                   bounds=[(-e.max_speed, e.max_speed)] * M, options={"ftol": 1e-14, "maxiter": 500})
+    assert res.success
+    assert b.value == pytest.approx(-res.fun, rel=1e-5)
+    rate = np.abs(D @ b.velocity).max() / h
+    assert rate == pytest.approx(e.max_accel, rel=1e-6)      # a limit binds
