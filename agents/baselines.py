@@ -42,10 +42,17 @@ class SineWall:
 
 class BieselSine(SineWall):
     """The sine that linear wavemaker theory says makes the episode's target wave:
-    S = H* / (H/S)_Biesel(k d) at the target period (docs/physics.md, "Wavemakers")."""
+    S = stroke_factor H* / (H/S)_Biesel(k d) at the target period (docs/physics.md,
+    "Wavemakers"), its amplitude ramped up over ``ramp_periods`` periods."""
 
-    def __init__(self, env, ramp_periods=1.0, period_factor=1.0):
-        self.period_factor = period_factor
+    def __init__(self, env, ramp_periods=1.0, period_factor=1.0, stroke_factor=1.0):
+        for name, v in (("ramp_periods", ramp_periods), ("period_factor", period_factor),
+                        ("stroke_factor", stroke_factor)):
+            if not (isinstance(v, (int, float)) and math.isfinite(v) and v >= 0):
+                raise ValueError(f"{name} must be a finite number >= 0, got {v!r}")
+        if not (period_factor > 0 and stroke_factor > 0):
+            raise ValueError("period_factor and stroke_factor must be > 0")
+        self.period_factor, self.stroke_factor = float(period_factor), float(stroke_factor)
         super().__init__(env, 1.0, 1.0, ramp_periods)
         self.ramp_periods = ramp_periods
 
@@ -53,8 +60,21 @@ class BieselSine(SineWall):
         e = self.env
         T = info["target_period"] * self.period_factor
         self.period = T
-        self.stroke = theory.stroke_for_height(e.paddle, info["target_height"], T, e.depth)
+        self.stroke = self.stroke_factor * theory.stroke_for_height(
+            e.paddle, info["target_height"], T, e.depth)
         self.ramp = self.ramp_periods * T
+
+
+class TunedBiesel(BieselSine):
+    """The Biesel sine with its ramp and stroke tuned for the environment on seeds apart from
+    the evaluation's (``agents.registry.TUNED_BASELINES``): a shorter ramp reaches the target
+    sooner, and a slightly larger stroke makes up the solver's wave-height deficit."""
+
+    def __init__(self, env, ramp_periods=None, stroke_factor=None):
+        from agents.registry import tuned_settings
+        st = tuned_settings(env, "tuned_biesel")
+        super().__init__(env, st["ramp_periods"] if ramp_periods is None else ramp_periods,
+                         stroke_factor=st["stroke_factor"] if stroke_factor is None else stroke_factor)
 
 
 class Zero:
@@ -229,8 +249,9 @@ def rollout(env, policy, seed=None, options=None, record=None):
 
 
 # every scripted policy by name (agents.registry.ENV_BASELINES says which an env is compared with)
-BASELINES = {"biesel_sine": BieselSine, "linear_absorber": LinearAbsorber, "awas": Awas,
-             "tuned_absorber": TunedAbsorber, "zero": Zero}
+BASELINES = {"biesel_sine": BieselSine, "tuned_biesel": TunedBiesel,
+             "linear_absorber": LinearAbsorber, "awas": Awas, "tuned_absorber": TunedAbsorber,
+             "zero": Zero}
 
 
 def make_baseline(name, env):

@@ -16,13 +16,14 @@ RLLIB_ALGOS = {"ppo": "PPOConfig", "sac": "SACConfig"}
 ENV_BASELINES = {
     "sph_gym/WaveMachine-v0": ("biesel_sine", "zero"),
     "sph_gym/WaveAbsorb-v0": ("linear_absorber", "zero"),
+    "sph_gym/WaveAbsorb-v1": ("linear_absorber", "zero"),
     "sph_gym/StrokeLimitedAbsorb-v0": ("tuned_absorber", "linear_absorber", "zero"),
 }
 
 # baselines whose settings were tuned per environment, on seeds 0-19 of the linear backend
 # (python benchmarks/stroke_limited.py tune; docs/results.md, "The stroke-limited absorber")
 TUNED_BASELINES = {
-    "sph_gym/StrokeLimitedAbsorb-v0": {"tuned_absorber": {"gain_factor": 0.35, "drift_time": 0.0}},
+    "sph_gym/StrokeLimitedAbsorb-v0": {"tuned_absorber": {"gain_factor": 0.35, "drift_time": 4.0}},
 }
 
 

@@ -153,8 +153,13 @@ def main(argv=None, on_evaluation=None):
     out = args.out or os.path.join("runs", f"{args.algo}_{args.env.split('/')[-1]}")
     os.makedirs(out, exist_ok=True)
     env_id = make_env_id(args.env)
-    vec_cls = SubprocVecEnv if n_envs > 1 else DummyVecEnv
-    vec_kw = {"start_method": "forkserver"} if n_envs > 1 else None
+    # "subproc" (default with n_envs > 1): a process per env, for SPH; "dummy": all in this
+    # process, for the linear backend, whose steps are cheaper than a process hop
+    vec_kind = hp.pop("vec_env", "subproc" if n_envs > 1 else "dummy")
+    if vec_kind not in ("subproc", "dummy"):
+        raise SystemExit(f"vec_env must be 'subproc' or 'dummy', got {vec_kind!r}")
+    vec_cls = SubprocVecEnv if vec_kind == "subproc" and n_envs > 1 else DummyVecEnv
+    vec_kw = {"start_method": "forkserver"} if vec_cls is SubprocVecEnv else None
     env = make_vec_env(env_id, n_envs=n_envs, seed=args.seed, vec_env_cls=vec_cls,
                        vec_env_kwargs=vec_kw, env_kwargs=env_kwargs, wrapper_class=wrapper_class)
     eval_env = make_vec_env(env_id, n_envs=1, seed=args.seed + 10_000, env_kwargs=env_kwargs,

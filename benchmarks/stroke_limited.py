@@ -2,6 +2,8 @@
 then the table of returns and normalised scores against the optimal-control bound.
 
     python benchmarks/stroke_limited.py tune  [--seeds 0-19]
+    python benchmarks/stroke_limited.py speed [--threads 1]
+    python benchmarks/stroke_limited.py plot  [--seed 1000] [--model runs/.../best_model.zip]
     python benchmarks/stroke_limited.py table [--episodes 30] [--seed 1000] [--backend linear sph]
         [--d-over-dx 10] [--model runs/.../best_model.zip ...] [--out benchmarks/results]
 
@@ -9,6 +11,9 @@ then the table of returns and normalised scores against the optimal-control boun
 (``agents.baselines.Awas`` toward still water; drift_time 0 = no re-centring) on the linear
 backend, seeds apart from the evaluation's; prints the grid and the best cell (what
 ``agents.registry.TUNED_BASELINES`` holds).
+``speed``: env steps per second of each backend (the tuned absorber, best of 3 episodes; the
+first call's compile or cache load reported apart) and the bound's solve time, with the two
+backends' returns on the same episode beside them (how far the model is from SPH).
 ``table``: on the held-out seeds, per backend (and SPH resolution): the bound (linear model),
 the bound's motion played open loop, the tuned absorber, the linear absorber, zero, and any
 ``--model`` (SB3 zip; its folder's config.json says its wrapper): mean return with its 95 %
@@ -87,10 +92,12 @@ def table(args):
     from sph_gym.bound import optimal_control_bound
     seeds = list(range(args.seed, args.seed + args.episodes))
     lin = make("linear")
-    bounds = {}
+    bounds, best_commands = {}, {}
     t0 = time.perf_counter()
     for s in seeds:
         bounds[s] = optimal_control_bound(lin, seed=s)
+        # the best command sequence (what the env's actuator can play open loop)
+        best_commands[s] = optimal_control_bound(lin, seed=s, knots="interval")
     t_bound = (time.perf_counter() - t0) / len(seeds)
     print(f"bounds: {t_bound:.1f} s each; max E/E0 on the optima "
           f"{max(b.max_energy_ratio for b in bounds.values()):.2f} (the clip at 4 inactive)")
@@ -99,18 +106,21 @@ def table(args):
     for backend in args.backend:
         for dd in (args.d_over_dx if backend == "sph" else [None]):
             env = make(backend, dd)
-            pols = {"bound motion (open loop)": None, "tuned_absorber": TunedAbsorber(env),
+            pols = {"best commands": None, "tuned_absorber": TunedAbsorber(env),
                     "linear_absorber": LinearAbsorber(env), "zero": Zero(env)}
             envs = {}
             for mp in args.model:
                 name = os.path.basename(os.path.dirname(os.path.abspath(mp)))
                 pols[name], envs[name] = load_model(mp, make(backend, dd))
+            if args.policies:
+                pols = {k: v for k, v in pols.items() if k in args.policies or k in envs
+                        or (k == "tuned_absorber")}
             R = {name: [] for name in pols}
             t0 = time.perf_counter()
             for s in seeds:
                 for name, pol in pols.items():
                     if pol is None:
-                        b = bounds[s]
+                        b = best_commands[s]
                         pol = PlayedMotion(env, b.velocity, b.substeps)
                     R[name].append(rollout(envs.get(name, env), pol, seed=s)[0])
             wall = time.perf_counter() - t0
@@ -138,11 +148,79 @@ def table(args):
         f.write("\n".join(md) + "\n")
 
 
+def speed(args):
+    import numba
+
+    from agents.baselines import TunedAbsorber, rollout
+    from sph_gym.bound import optimal_control_bound
+    numba.set_num_threads(args.threads)
+    out = {}
+    for backend in ("linear", "sph"):
+        t0 = time.perf_counter()
+        env = make(backend)
+        env.reset(seed=0)
+        first = time.perf_counter() - t0
+        best, R = float("inf"), None
+        for _ in range(3):
+            t1 = time.perf_counter()
+            R, n, _ = rollout(env, TunedAbsorber(env), seed=0)
+            best = min(best, time.perf_counter() - t1)
+        out[backend] = (n / best, R, first)
+        print(f"{backend:>6}: {n / best:8.1f} env steps/s ({args.threads} thread(s), best of 3; "
+              f"make + reset {first:.1f} s), tuned absorber return {R:.3f} on seed 0")
+    b = optimal_control_bound(make("linear"), seed=0)
+    print(f"bound: {b.solve_seconds:.1f} s to solve, value {b.value:.3f}; linear vs SPH return on "
+          f"seed 0: {100 * (out['linear'][1] - out['sph'][1]) / abs(out['sph'][1]):+.1f} %")
+
+
+def plot(args):
+    """Wall position and wave energy over one episode: the tuned absorber, the best commands
+    and each --model, on the linear backend and in SPH."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from agents.baselines import PlayedMotion, TunedAbsorber, rollout
+    from sph_gym.bound import optimal_control_bound
+    bi = optimal_control_bound(make("linear"), seed=args.seed, knots="interval")
+    fig, ax = plt.subplots(2, 2, figsize=(11, 6), sharex=True)
+    for col, backend in enumerate(("linear", "sph")):
+        env = make(backend)
+        pols = {"tuned absorber": (TunedAbsorber(env), env),
+                "best commands (QP, open loop)": (PlayedMotion(env, bi.velocity, bi.substeps), env)}
+        for mp in args.model:
+            pol, menv = load_model(mp, make(backend))
+            pols["PPO residual (trained on the linear backend)"] = (pol, menv)
+        for name, (pol, e) in pols.items():
+            rec = []
+            R = rollout(e, pol, seed=args.seed, record=lambda e_, o, i: rec.append(
+                (i["sim_time"], i["wall_position"], i["energy"] / i["initial_energy"])))[0]
+            t, x, en = np.array(rec).T
+            ax[0, col].plot(t, 1000 * x, label=f"{name}: return {R:.1f}")
+            ax[1, col].plot(t, en)
+        ax[0, col].set_title(f"{backend} backend, seed {args.seed}")
+        ax[0, col].axhline(10, color="k", lw=0.5)
+        ax[0, col].axhline(-10, color="k", lw=0.5)
+        ax[0, col].legend(fontsize=7)
+        ax[1, col].set_xlabel("t (s)")
+    ax[0, 0].set_ylabel("wall position (mm)")
+    ax[1, 0].set_ylabel("wave energy / E_0")
+    fig.tight_layout()
+    fig.savefig(args.png, dpi=110)
+    print(f"wrote {args.png}")
+
+
 def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     sub = p.add_subparsers(dest="cmd", required=True)
     t = sub.add_parser("tune")
     t.add_argument("--seeds", type=seeds_arg, default=list(range(20)))
+    sp_ = sub.add_parser("speed")
+    sp_.add_argument("--threads", type=int, default=1)
+    pl = sub.add_parser("plot")
+    pl.add_argument("--seed", type=int, default=1000)
+    pl.add_argument("--model", nargs="*", default=[])
+    pl.add_argument("--png", default=os.path.join(os.path.dirname(HERE), "docs", "stroke_limited_motion.png"))
     b = sub.add_parser("table")
     b.add_argument("--episodes", type=int, default=30)
     b.add_argument("--seed", type=int, default=1000)
@@ -150,8 +228,11 @@ def main(argv=None):
     b.add_argument("--d-over-dx", type=int, nargs="+", default=[10])
     b.add_argument("--model", nargs="*", default=[])
     b.add_argument("--out", default=os.path.join(HERE, "results"))
+    b.add_argument("--policies", nargs="*", default=None,
+                   help="run only these scripted ones (names as in the table: 'best commands', "
+                        "linear_absorber, zero); the tuned absorber and --model always run")
     args = p.parse_args(argv)
-    tune(args) if args.cmd == "tune" else table(args)
+    {"tune": tune, "speed": speed, "table": table, "plot": plot}[args.cmd](args)
 
 
 if __name__ == "__main__":

@@ -235,6 +235,19 @@ class ModalSimulation:
         self.n_steps += m
         return m
 
+    def play(self, h, velocities):
+        """Advance the wall along given velocities (m/s at the still-water level) at the ends
+        of sub-steps of h seconds, bypassing the actuator (an optimal-control solution's
+        motion, exactly): the modes and the wall's reported state follow it."""
+        tr = self._transition(h)
+        for v in velocities:
+            self.tank.step(h, float(v), tr)
+        w = self.wall
+        w._x, w._v, w._a = self.tank.X / self.lever, self.tank.U / self.lever, 0.0
+        self.time += h * len(velocities)
+        w._t = self.time
+        self.n_steps += len(velocities)
+
     def command_wall(self, u, duration, plane=None):
         self.wall.command(u, duration)
 

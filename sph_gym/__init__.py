@@ -16,7 +16,16 @@ __version__ = "0.1.0"
 ENVS = {
     "sph_gym/WaveMachine-v0": "sph_gym.envs.wave_machine:WaveMachineEnv",
     "sph_gym/WaveAbsorb-v0": "sph_gym.envs.wave_absorb:WaveAbsorbEnv",
+    "sph_gym/WaveAbsorb-v1": "sph_gym.envs.wave_absorb:WaveAbsorbEnv",
     "sph_gym/StrokeLimitedAbsorb-v0": "sph_gym.envs.wave_absorb:StrokeLimitedAbsorbEnv",
+}
+# versions of a task that differ in their defaults only: id -> kwargs
+ENV_KWARGS = {
+    # WaveAbsorb with defects of v0 fixed: the reward does not count the mean level the wall's
+    # offset raises, E_0 is linear theory's for both backends, and the observation carries the
+    # surface's rate and the time (v0's is the same for every disturbance at reset and not
+    # Markov)
+    "sph_gym/WaveAbsorb-v1": {"reward": "surface_waves", "observe_rate": True, "time_feature": True},
 }
 ENV_IDS = tuple(ENVS)
 
@@ -24,9 +33,9 @@ ENV_IDS = tuple(ENVS)
 def _register():
     for env_id, entry_point in ENVS.items():
         if env_id not in registry:
-            register(id=env_id, entry_point=entry_point)
+            register(id=env_id, entry_point=entry_point, kwargs=ENV_KWARGS.get(env_id, {}))
 
 
 _register()
 
-__all__ = ["ENVS", "ENV_IDS", "__version__"]
+__all__ = ["ENVS", "ENV_IDS", "ENV_KWARGS", "__version__"]

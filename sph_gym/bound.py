@@ -25,7 +25,6 @@ import time
 
 import numpy as np
 
-REWARD_CLIP = 4.0     # WaveAbsorb's reward is -min(E / E_0, 4); the QP's objective is unclipped
 
 
 def _require_clarabel():
@@ -49,27 +48,29 @@ def linear_twin(env):
 
 
 def reward_operator(env):
-    """Q (ns, ns) with the step reward -s' Q s of the linear model's state s = (a, a', X, U)
-    after ``reset`` (the episode's E_0 is part of it)."""
+    """(C1, C0): the step reward is -|C1 s_k + C0 s_(k-1)|^2 for the linear model's states s =
+    (a, a', X, U) at this control instant and the last (the episode's E_0 is part of it)."""
     e = env.unwrapped
     tank = e.tank
     n = tank.n_modes
     ns = 2 * n + 2
     ph = e.scene.physics
-    if e.reward_kind == "surface":
-        # E_s = rho g w / 2 sum_b eta_b^2 dx_b, eta_b = B a + X vol/L
-        C = np.zeros((e.n_bins, ns))
-        C[:, :n] = tank.bin_matrix(e.x_edges)
-        C[:, 2 * n] = tank.volume_per_stroke
-        w = 0.5 * ph.rho0 * ph.g * e.scene.width * (e.length / e.n_bins)
-    else:
-        # wave energy: rho g L w / 4 (a_n^2 + (a_n' - c_n U)^2 / w_n^2)
+    B = np.zeros((e.n_bins, ns))             # the bins' elevations: B a + X vol / L
+    B[:, :n] = tank.bin_matrix(e.x_edges)
+    B[:, 2 * n] = tank.volume_per_stroke
+    # E = rho g w / 2 sum_b (eta_b - mean)^2 dx_b; for "surface_waves" the mean level (X vol / L:
+    # the modes average to zero over the bins) is left out
+    if e.reward_kind == "modal_energy":      # rho g L w / 4 (a_n^2 + (a_n' - c_n U)^2 / w_n^2)
         C = np.zeros((2 * n, ns))
         C[:n, :n] = np.eye(n)
         C[n:, n:2 * n] = np.diag(1.0 / tank.omega)
         C[n:, 2 * n + 1] = -tank.c / tank.omega
-        w = 0.25 * ph.rho0 * ph.g * e.length * e.scene.width
-    return (w / e.e0) * (C.T @ C)
+        w = 0.25 * ph.rho0 * ph.g * e.length * e.scene.width / e.e0
+        return math.sqrt(w) * C, np.zeros((2 * n, ns))
+    if e.reward_kind == "surface_waves":
+        B[:, 2 * n] = 0.0
+    w = 0.5 * ph.rho0 * ph.g * e.scene.width * (e.length / e.n_bins) / e.e0
+    return math.sqrt(w) * B, np.zeros((e.n_bins, ns))
 
 
 class Bound:
@@ -86,10 +87,21 @@ class Bound:
                 f"solve_seconds={self.solve_seconds:.2f})")
 
 
-def optimal_control_bound(env, seed=None, options=None):
+KNOTS = ("substep", "interval")
+
+
+def optimal_control_bound(env, seed=None, options=None, knots="substep"):
     """The optimal-control bound of the episode ``env.reset(seed=seed, options=options)``
     would start (on the linear twin of ``env``; ``env`` itself is not touched). Returns a
-    ``Bound``."""
+    ``Bound``.
+
+    ``knots="substep"`` (default): the wall's velocity free at every sub-step end -- a strict
+    bound on every policy of the linear backend. ``"interval"``: linear within each control
+    interval, as the actuator ramps a command when its braking does not act -- the best
+    open-loop command sequence (``agents.baselines.PlayedMotion`` replays it), tighter, but a
+    policy whose wall brakes at its stroke ends moves in ways it does not include."""
+    if knots not in KNOTS:
+        raise ValueError(f"knots must be one of {KNOTS}, got {knots!r}")
     clarabel = _require_clarabel()
     import scipy.sparse as sp
 
@@ -102,7 +114,7 @@ def optimal_control_bound(env, seed=None, options=None):
     n = tank.n_modes
     ns = 2 * n + 2
     A, Bu, Xs = tank.interval_map(h, m)
-    Q = reward_operator(tw)
+    C1, C0 = reward_operator(tw)
     s0 = tank.state_vector()
     vmax, amax, xmax = tw.max_speed, tw.max_accel, tw.max_stroke
     # the actuator's limits (SWL units), as the Commanded wall applies them (flap: via lever)
@@ -110,7 +122,7 @@ def optimal_control_bound(env, seed=None, options=None):
     nz = nx + nu
 
     def xi(k):          # columns of s_k, k = 1..K
-        return nx + 0 if False else (k - 1) * ns
+        return (k - 1) * ns
 
     def ui(k):          # columns of u within interval k = 1..K
         return nx + (k - 1) * m
@@ -157,18 +169,57 @@ def optimal_control_bound(env, seed=None, options=None):
     gs += [xmax - xconst, xmax + xconst]
     G = sp.vstack(Gs, format="csc")
     g = np.concatenate(gs)
-    # objective: sum_k s_k' Q s_k  (Clarabel minimises 1/2 z' P z)
-    Qs = sp.csc_matrix(np.triu(2.0 * Q))
-    P = sp.block_diag([Qs] * K + [sp.csc_matrix((nu, nu))], format="csc")
+    # objective: sum_k |C1 s_k + C0 s_(k-1)|^2 (Clarabel minimises 1/2 z' P z + q' z);
+    # s_0 is known, so the first term is |C1 s_1 + c|^2 with c = C0 s_0
+    Q11, Q00, Q10 = C1.T @ C1, C0.T @ C0, C1.T @ C0
+    rows, cols, vals = [], [], []
+
+    def add(i, j, mat):          # block (s_i, s_j) of the full symmetric Hessian
+        r_, c_ = np.nonzero(mat)
+        rows.append(xi(i) + r_); cols.append(xi(j) + c_); vals.append(2.0 * mat[r_, c_])
+
+    for k in range(1, K + 1):
+        add(k, k, Q11)
+        if k > 1:
+            add(k - 1, k - 1, Q00)
+            add(k, k - 1, Q10)
+            add(k - 1, k, Q10.T)
+    P = sp.triu(sp.csc_matrix((np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))),
+                              shape=(nz, nz)), format="csc")
+    qvec = np.zeros(nz)
+    c_first = C0 @ s0
+    qvec[xi(1):xi(1) + ns] = 2.0 * C1.T @ c_first
+    n_eq = nx
+    if knots == "interval" and m > 1:
+        # u_kj = (1 - j/m) u_(k-1)m + (j/m) u_km within each interval (u_0 = U(0))
+        rows, cols, vals = [], [], []
+        beq_l = []
+        r = 0
+        for k in range(1, K + 1):
+            for j in range(1, m):
+                f = j / m
+                rows += [r, r]
+                cols += [ui(k) + j - 1, ui(k) + m - 1]
+                vals += [1.0, -f]
+                if k > 1:
+                    rows.append(r); cols.append(ui(k - 1) + m - 1); vals.append(-(1 - f))
+                    beq_l.append(0.0)
+                else:
+                    beq_l.append((1 - f) * s0[-1])
+                r += 1
+        Alin = sp.csc_matrix((vals, (rows, cols)), shape=(r, nz))
+        Aeq = sp.vstack([Aeq, Alin], format="csc")
+        beq = np.concatenate([beq, beq_l])
+        n_eq += r
     Acon = sp.vstack([Aeq, G], format="csc")
     b = np.concatenate([beq, g])
-    cones = [clarabel.ZeroConeT(nx), clarabel.NonnegativeConeT(G.shape[0])]
+    cones = [clarabel.ZeroConeT(n_eq), clarabel.NonnegativeConeT(G.shape[0])]
     settings = clarabel.DefaultSettings()
     settings.verbose = False
     settings.tol_gap_abs = settings.tol_gap_rel = 1e-10
     settings.tol_feas = 1e-10
     t0 = time.perf_counter()
-    solver = clarabel.DefaultSolver(P, np.zeros(nz), Acon, b, cones, settings)
+    solver = clarabel.DefaultSolver(P, qvec, Acon, b, cones, settings)
     sol = solver.solve()
     dt_solve = time.perf_counter() - t0
     status = str(sol.status)
@@ -177,25 +228,26 @@ def optimal_control_bound(env, seed=None, options=None):
     z = np.asarray(sol.x)
     S = z[:nx].reshape(K, ns)
     u = z[nx:]
-    ratios = np.einsum("ki,ij,kj->k", S, Q, S)
+    prev = np.vstack([s0[None], S[:-1]])
+    y = S @ C1.T + prev @ C0.T
+    ratios = np.sum(y * y, axis=1)
     return Bound(value=-float(np.sum(ratios)), rewards=-ratios, velocity=u, substep=h,
                  status=status, solve_seconds=dt_solve, max_energy_ratio=float(ratios.max()),
-                 n_steps=K, substeps=m, e0=tw.e0)
+                 n_steps=K, substeps=m, e0=tw.e0, knots=knots)
 
 
 def replay(env, bound, seed=None, options=None):
     """The return the linear twin of ``env`` gets when its wall follows ``bound.velocity``
-    exactly (the modes stepped as the backend steps them): the QP's value, recomputed."""
+    exactly (``ModalSimulation.play``; the reward computed as the env computes it): the QP's
+    value, recomputed."""
     tw = linear_twin(env)
     tw.reset(seed=seed, options=options)
-    tank = tw.tank
-    tr = tank.transition(bound.substep)
     total = 0.0
     u = bound.velocity.reshape(bound.n_steps, bound.substeps)
     for k in range(bound.n_steps):
-        for j in range(bound.substeps):
-            tank.step(bound.substep, float(u[k, j]), tr)
-        total -= min(tw._energy() / tw.e0, REWARD_CLIP)
+        tw.sim.play(bound.substep, u[k])
+        tw._after_step()
+        total += tw._reward(0.0)
     return total
 
 

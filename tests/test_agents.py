@@ -221,3 +221,32 @@ def test_ppo_yml_is_the_residual_gain_agent(tmp_path, env_id, base):
     ev = run(["agents.evaluate", "--model", str(out / "best_model.zip"), "--episodes", "1",
               "--no-video"])
     assert "acts through" in ev and base in ev
+
+
+def test_stroke_limited_trains_on_the_linear_backend_and_transfers_to_sph(tmp_path):
+    """The StrokeLimitedAbsorb-v0 PPO entry: eight linear-backend envs in one process, a
+    residual on the tuned absorber; evaluate with --env-kwargs runs the same model in SPH
+    (a policy-transfer run), beside the env's baselines on the same seeds."""
+    import csv
+
+    import gymnasium as gym
+
+    import sph_gym  # noqa: F401
+    from agents.baselines import TunedAbsorber, rollout
+    out = tmp_path / "sl"
+    env_id = "sph_gym/StrokeLimitedAbsorb-v0"
+    run(["agents.train", "--algo", "ppo", "--env", env_id, "--timesteps", "256", "--out", str(out),
+         "--eval-freq", "256", "--eval-episodes", "1", "--no-progress",
+         "--env-kwargs", json.dumps({"backend": "linear", "episode_seconds": 1.0})] + SMALL["ppo"])
+    cfg = json.loads((out / "config.json").read_text())
+    assert cfg["n_envs"] == 8 and cfg["env_kwargs"]["backend"] == "linear"
+    assert cfg["env_wrapper"]["agents.wrappers.ResidualAction"]["base"] == "tuned_absorber"
+    ev = run(["agents.evaluate", "--model", str(out / "best_model.zip"), "--episodes", "1",
+              "--no-video", "--env-kwargs", json.dumps({"backend": "sph"})])
+    assert "tuned_absorber" in ev
+    with open(out / "evaluation.csv") as f:
+        rows = {r["policy"]: float(r["return"]) for r in csv.DictReader(f)}
+    assert set(rows) == {"ppo", "tuned_absorber", "linear_absorber", "zero"}
+    env = gym.make(env_id, episode_seconds=1.0)            # SPH, as the transfer run
+    R, *_ = rollout(env, TunedAbsorber(env), seed=1000)
+    assert rows["tuned_absorber"] == pytest.approx(R, abs=1e-4)

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 import sph_gym  # noqa: F401
-from agents.baselines import Awas, LinearAbsorber, TunedAbsorber, Zero, rollout
+from agents.baselines import Awas, PlayedMotion, TunedAbsorber, Zero, rollout
 from solver import theory
 from solver.modal import LinearTank, ModalSimulation
 from solver.motion import Commanded
@@ -116,12 +116,13 @@ def _traces(backend, policy, n, options):
 def test_linear_backend_follows_sph(policy):
     """The same episode (mode 1, a = 0.02 m, 1.5 s) on both backends at d/10: the mode's
     amplitude within 8 % rms (measured 3-5 %: SPH's period is ~2 % long at d/10) and the
-    return within 3 % (measured 0.2-1.7 %)."""
+    return within 8 % (measured 6 % untouched, 1 % with the absorber: SPH damps the mode with
+    zeta ~0.008, the model not at all)."""
     opts = {"mode": 1, "amplitude": 0.02}
     a_sph, r_sph, i_sph = _traces("sph", policy, 30, opts)
     a_lin, r_lin, i_lin = _traces("linear", policy, 30, opts)
     assert np.sqrt(np.mean((a_sph - a_lin) ** 2)) < 0.08 * np.sqrt(np.mean(a_lin ** 2))
-    assert r_sph.sum() == pytest.approx(r_lin.sum(), rel=0.03)
+    assert r_sph.sum() == pytest.approx(r_lin.sum(), rel=0.08)
     assert i_sph["initial_energy"] == pytest.approx(i_lin["initial_energy"], rel=1e-12)
 
 
@@ -137,16 +138,20 @@ def test_stroke_limited_env_spec():
     assert np.all(obs[nb:2 * nb] == 0) and obs[2 * nb + 2] == 0
     eta0 = e.heights().copy()
     obs, r, _, _, info = env.step(np.zeros(1, np.float32))
-    assert r == pytest.approx(-1.0, abs=1e-9)
     rate = (e.heights() - eta0) / e.dt / math.sqrt(9.81 * 0.3)
     assert np.allclose(obs[nb:2 * nb], rate, atol=1e-6)
     assert obs[2 * nb + 2] == pytest.approx(e.dt / e.episode_seconds)
+    # the untouched mode: potential half the time, -1/2 per step over a period
+    T1 = 2 * math.pi / e.tank.omega[0]
+    n = int(round(T1 / e.dt))
+    rs = [env.step(np.zeros(1, np.float32))[1] for _ in range(n)]
+    assert np.mean(rs) == pytest.approx(-0.5, abs=0.02)
     # a wall standing at an offset raises the mean level by X d / L: the surface reward of
-    # WaveAbsorb-v0 counts that, the wave energy does not
+    # WaveAbsorb-v0 counts that, StrokeLimitedAbsorb's does not
     env.reset(seed=3)
     e.tank.adot[:] = 0.0
     e.tank.X = 0.01
-    assert e._energy() == 0.0
+    assert e._energy() == pytest.approx(0.0, abs=1e-15)
     assert e._surface_energy() == pytest.approx(0.5 * 1000 * 9.81 * 2.4 * (0.01 * 0.3 / 2.4) ** 2)
 
 
@@ -163,6 +168,8 @@ def test_linear_backend_refusals():
         gym.make("sph_gym/WaveAbsorb-v0", backend="fem")
     with pytest.raises(ValueError, match="modes must be"):
         gym.make("sph_gym/WaveAbsorb-v0", backend="linear", modes=(0,))
+    with pytest.raises(ValueError, match="needs backend='linear'"):
+        gym.make("sph_gym/StrokeLimitedAbsorb-v0", reward="modal_energy")
     with pytest.raises(ValueError, match="tuned settings"):
         TunedAbsorber(gym.make("sph_gym/WaveAbsorb-v0", backend="linear"))
 
@@ -193,6 +200,12 @@ def test_bound_bounds_every_policy_of_the_model():
 
     others += [rollout(env, Random(), seed=5)[0] for _ in range(5)]
     assert b.value > max(others)
+    # the best command sequence (velocity linear within each interval): a little below the
+    # bound, and what the env's actuator does when it is played open loop
+    bi = optimal_control_bound(env, seed=5, knots="interval")
+    assert max(others) < bi.value <= b.value + 1e-7
+    assert rollout(env, PlayedMotion(env, bi.velocity, bi.substeps), seed=5)[0] == pytest.approx(
+        bi.value, abs=1e-5)
     # the stroke binds: the same episode with a 10x longer stroke does better
     assert optimal_control_bound(_short(max_stroke=0.1), seed=5).value > b.value + 0.5
 
@@ -234,3 +247,11 @@ def test_bound_matches_a_dense_formulation():
     assert b.value == pytest.approx(-res.fun, rel=1e-5)
     rate = np.abs(D @ b.velocity).max() / h
     assert rate == pytest.approx(e.max_accel, rel=1e-6)      # a limit binds
+
+
+@pytest.mark.parametrize("reward", ["surface", "surface_waves", "modal_energy"])
+def test_bound_of_each_reward_replays_and_beats_the_absorber(reward):
+    env = _short(reward=reward)
+    b = optimal_control_bound(env, seed=2)
+    assert replay(env, b, seed=2) == pytest.approx(b.value, abs=1e-6)
+    assert b.value > rollout(env, TunedAbsorber(env), seed=2)[0]

@@ -46,23 +46,27 @@ sph_gym/WaveAbsorb-v0:
   sde_sample_freq: 200
   policy_kwargs: "dict(net_arch=[64, 64], log_std_init=-3)"
 # StrokeLimitedAbsorb-v0: a residual on the tuned absorber (agents.registry.TUNED_BASELINES),
-# additive (the optimum departs from the absorber most where the absorber saturates), starting
+# additive (the optimum departs from the absorber most where the absorber saturates: it first
+# moves the wall away from the wave to have its whole stroke when the crest arrives), starting
 # at the absorber (zero_init_action). Trained on the linear backend (--env-kwargs
-# '{"backend": "linear"}', ~1,500 steps/s with PPO's updates) and evaluated in SPH.
+# '{"backend": "linear"}', eight envs in one process: ~2,000 steps/s with PPO's updates) and
+# evaluated in SPH. gSDE (log_std_init -2, as for WaveAbsorb-v0) explored too widely here and
+# the policy fell below the absorber (-112 to -138 against -67.5, with a reward that also
+# counted kinetic energy); a per-step Gaussian of std e^-2.5 = 0.08 learns.
 sph_gym/StrokeLimitedAbsorb-v0:
-  n_envs: 1
+  n_envs: 8
+  vec_env: dummy
   policy: MlpPolicy
   normalize: true
   env_wrapper:
     agents.wrappers.ResidualAction: {base: tuned_absorber, scale: 1.0, kind: add}
   zero_init_action: true
-  n_steps: 2048
+  n_steps: 512
   batch_size: 256
   gamma: 0.99
   gae_lambda: 0.95
   learning_rate: 3.0e-4
   ent_coef: 0.0
   n_epochs: 10
-  use_sde: true
-  sde_sample_freq: 200
-  policy_kwargs: "dict(net_arch=[64, 64], log_std_init=-2)"
+  use_sde: false
+  policy_kwargs: "dict(net_arch=[64, 64], log_std_init=-2.5)"

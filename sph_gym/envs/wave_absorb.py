@@ -11,9 +11,16 @@ from .flume import FlumeEnv
 DISTURBANCES = ("slosh", "hump", "paddle")
 # what the far paddle of the "paddle" disturbance makes (solver.wavegen)
 INCIDENT_MOTIONS = ("sine", "second_order", "jonswap", "pierson_moskowitz")
-# "surface": the surface's potential energy (WaveAbsorb-v0); "wave_energy": the waves' total
-# energy above the still tank, kinetic included and the mean level's offset left out
-REWARDS = ("surface", "wave_energy")
+# "surface": the surface's potential energy (WaveAbsorb-v0); "surface_waves": the same about
+# the surface's mean level (the wall's displacement raises the mean level: not a wave), over
+# linear theory's E_0. A kinetic part was tried and dropped: measured from SPH (the particles'
+# kinetic energy, or the bins' rates fitted with modes) it counts the weakly compressible
+# fluid's acoustic breathing after the wall's jerks (mode 1's estimate swung 0.03-2.6 E_0 with
+# the wall parked) and the flow the wall drives, which the linear backend does not have
+# "modal_energy" (backend="linear" only): the model's exact wave energy, kinetic included
+# (``LinearTank.wave_energy``): a smoother training signal than the potential energy, which a
+# standing wave trades back and forth; not measurable in SPH, so score with "surface_waves"
+REWARDS = ("surface", "surface_waves", "modal_energy")
 HUMP_MODES = 8            # sloshing modes the "hump" is decomposed on
 HUMP_CENTRE = (0.3, 0.9)  # range of the hump's centre, fractions of the tank length
 
@@ -67,12 +74,26 @@ class WaveAbsorbEnv(FlumeEnv):
     ``truncated`` after ``episode_seconds`` (default 10 s); never ``terminated``. Solver failures
     raise ``solver.SimulationError``.
 
+    ## Versions
+    * v1: ``reward="surface_waves"`` (E = the surface's potential energy about its mean level:
+      the mean level's rise by the wall's displacement is not a wave; E_0 linear theory's,
+      the same for both backends; an untouched mode averages -1/2 per step), ``observe_rate=True`` (the bins' rates over the
+      last interval follow the elevations) and ``time_feature=True`` (time / episode_seconds
+      before the task's value): 2 n_bins + 4 values.
+    * v0: the defaults above (the surface's potential energy; E_0 from the SPH particles'
+      kinetic energy at reset).
+
     ## Arguments
     The flume base's (``dim``, ``dx``, ``depth`` (0.3 m), ``length`` (default 4 x depth),
     ``control_dt``, ``episode_seconds``, ``n_bins``, ``preset``, ``max_stroke`` (0.05 m),
     ``max_speed`` (0.3 m/s), ``max_accel`` (3 m/s^2), ``cache_dir``, ``threads``), plus
     ``disturbance`` ("slosh", "hump" or "paddle"), ``amplitude_range`` (fraction of depth,
-    default (0.03, 0.08), at most 0.15), and for "paddle" ``incident_height`` (m, below half
+    default (0.03, 0.08), at most 0.15), ``modes`` (the sloshing modes "slosh" draws from,
+    default (1, 2, 3)), ``reward`` ("surface", "surface_waves", or "modal_energy": the linear model's exact
+    wave energy, kinetic included, for training on ``backend="linear"``), ``observe_rate`` and
+    ``time_feature`` (see Versions), ``backend`` ("sph" or "linear": the modal model of
+    ``solver.modal``, with ``linear_modes`` (32), ``linear_zeta`` (0) and ``linear_substep``
+    (0.01 s); "slosh" and "hump" only), and for "paddle" ``incident_height`` (m, below half
     the breaking height), ``incident_period`` (s) and ``incident_motion``.
 
     ``info``: ``sim_time``, ``wall_position``, ``wall_velocity``, ``surface_energy`` (J per m
@@ -90,6 +111,9 @@ class WaveAbsorbEnv(FlumeEnv):
                                 **kwargs)
         check_choice("disturbance", disturbance, DISTURBANCES)
         check_choice("reward", reward, REWARDS)
+        if reward == "modal_energy" and kwargs.get("backend", "sph") != "linear":
+            raise ValueError("reward='modal_energy' is the linear model's exact energy: it needs "
+                             "backend='linear' (score SPH runs with 'surface_waves')")
         self.reward_kind = reward
         ar = tuple(float(a) for a in amplitude_range)
         if len(ar) != 2 or not (0 < ar[0] <= ar[1] <= 0.15):
@@ -133,6 +157,7 @@ class WaveAbsorbEnv(FlumeEnv):
         super().__init__(render_mode, depth=depth, length=length, absorber=False,
                          reference_period=2.0 * length / math.sqrt(theory.G * depth), far_paddle=far,
                          **kwargs)
+
         self.e0 = 1.0
         self._e_s = 0.0
 
@@ -202,7 +227,7 @@ class WaveAbsorbEnv(FlumeEnv):
             v[:, -1] = w
             self.sim.set_velocity(v)
             self.e0 = max(0.5 * self.sim.mass * float(np.sum(u * u + w * w)), 1e-12)
-        if self.reward_kind == "wave_energy":
+        if self.reward_kind in ("surface_waves", "modal_energy"):
             # linear theory's energy of the disturbance, the same for both backends (the SPH
             # particles' kinetic energy is 2-9 % below it, a mode-dependent scale)
             self.e0 = max(ph_e0, 1e-12)
@@ -218,14 +243,9 @@ class WaveAbsorbEnv(FlumeEnv):
 
     def _energy(self):
         """The energy the reward counts (J per m of span in 2-D)."""
-        if self.reward_kind == "surface":
-            return self._surface_energy()
-        if self.backend == "linear":
+        if self.reward_kind == "modal_energy":
             return self.tank.wave_energy() * self.scene.width
-        # SPH: the particles' kinetic energy and the surface's potential energy about its mean
-        # (the wall's displacement raises the mean level; that is not a wave)
-        v = self.sim.particles.v
-        return 0.5 * self.sim.mass * float(np.sum(v * v)) + self._surface_energy(remove_mean=True)
+        return self._surface_energy(remove_mean=self.reward_kind == "surface_waves")
 
     def _after_step(self):
         self._e_s = self._energy()
@@ -237,6 +257,10 @@ class WaveAbsorbEnv(FlumeEnv):
         return np.array([0.0]), np.array([4.0])
 
     def _task_obs(self):
+        # the surface's energy (about its mean unless reward="surface"), whatever the reward,
+        # so a policy sees the same thing on both backends
+        if self.reward_kind == "modal_energy":
+            return np.array([min(self._surface_energy(remove_mean=True) / self.e0, 4.0)])
         return np.array([min(self._e_s / self.e0, 4.0)])
 
     def _task_info(self):
@@ -272,16 +296,17 @@ class StrokeLimitedAbsorbEnv(WaveAbsorbEnv):
     | 2 n_bins | wall position / max_stroke | [-1, 1] |
     | 2 n_bins + 1 | wall velocity / max_speed | [-1, 1] |
     | 2 n_bins + 2 | time / episode_seconds | [0, 1] |
-    | 2 n_bins + 3 | wave energy / E_0 | [0, 4] |
+    | 2 n_bins + 3 | surface energy about the mean / E_0 | [0, 4] |
 
     With the rate the observation carries the modes' phases (a height field alone does not).
 
     ## Rewards
-    ``r = -min(E / E_0, 4)``: E the waves' total energy above the still tank (SPH: the particles'
-    kinetic energy plus the surface's potential energy about its mean level, so that the wall's
-    displacement, which raises the mean level, is not counted; linear backend: the modes'
-    energy with the wall stopped); ``E_0`` the disturbance's energy in linear theory,
-    rho g L a^2 / 4 per metre of span. -1 per step for the untouched (undamped) mode.
+    ``r = -min(E / E_0, 4)``: E the surface's potential energy about its mean level,
+    rho g / 2 sum_b (eta_b - mean eta)^2 dx_b (the wall's displacement raises the mean level:
+    not a wave), ``E_0`` the disturbance's energy in linear theory, rho g L a^2 / 4 per metre of
+    span: the untouched mode averages -1/2 per step (its energy is potential half the time).
+    Measured from the surface on both backends alike; a kinetic part measured from SPH counted
+    the fluid's acoustic breathing after the wall's jerks and was dropped.
 
     ## Starting State
     The settled still tank with the velocity field of mode 1 (``modes``), flat and rising,
@@ -292,7 +317,7 @@ class StrokeLimitedAbsorbEnv(WaveAbsorbEnv):
 
     ## Arguments
     Those of ``WaveAbsorbEnv``, with these defaults: ``length`` 8 x depth, ``max_stroke`` 0.01,
-    ``modes`` (1,), ``amplitude_range`` (0.05, 0.08), ``reward`` "wave_energy",
+    ``modes`` (1,), ``amplitude_range`` (0.05, 0.08), ``reward`` "surface_waves",
     ``observe_rate`` and ``time_feature`` True. ``backend="linear"`` runs the same task on the
     linear modal model (``solver.modal``; thousands of steps per second) for pre-training.
 
@@ -305,7 +330,7 @@ class StrokeLimitedAbsorbEnv(WaveAbsorbEnv):
     """
 
     def __init__(self, render_mode=None, *, depth=0.3, length=None, max_stroke=0.01, modes=(1,),
-                 amplitude_range=(0.05, 0.08), reward="wave_energy", observe_rate=True,
+                 amplitude_range=(0.05, 0.08), reward="surface_waves", observe_rate=True,
                  time_feature=True, **kwargs):
         length = 8.0 * depth if length is None else length
         super().__init__(render_mode, depth=depth, length=length, max_stroke=max_stroke,

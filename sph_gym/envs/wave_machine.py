@@ -66,7 +66,10 @@ class WaveMachineEnv(FlumeEnv):
     (``dim`` 2 or 3, ``dx`` m (default depth/10, the "fast" preset), ``depth`` m, ``length`` m,
     ``paddle``, ``control_dt`` s, ``episode_seconds`` s, ``n_bins``, ``preset``,
     ``max_stroke`` / ``max_speed`` / ``max_accel`` (default: 1.5x what the largest Biesel
-    target needs), ``cache_dir``, ``threads``):
+    target needs), ``cache_dir``, ``threads``, ``observe_rate`` (append the bins' rates
+    (d eta/dt)/sqrt(g d) after the elevations) and ``time_feature`` (append time /
+    episode_seconds after the paddle's state); ``backend="linear"`` is refused: the modal
+    model has no absorbing zone):
     * ``height_range`` (m), default (0.04, 0.12) x depth; must stay below 0.8x the breaking
       height (Miche: H/L = 0.142 tanh kd; McCowan: H/d = 0.78) at every period of the range;
     * ``period_range`` (s), default (0.8, 1.4) s for 0.3 m of water (scaled by sqrt(d/0.3));
