@@ -141,11 +141,12 @@ def test_rllib_one_iteration_checkpoint_and_evaluation(algo, tmp_path):
     cfg = json.loads((out / "config.json").read_text())
     assert cfg["framework"] == "rllib" and cfg["timesteps"] >= 40
     assert cfg["env_runner_numba_threads"] == [1]      # read on the runner's stepping thread
+    from agents.registry import baseline_names
     with open(out / "evaluation.csv") as f:
         ev = list(csv.DictReader(f))
     # the agent beside the env's baselines, on the same seeds as agents.evaluate's default
     assert {(r["policy"], int(r["seed"])) for r in ev} == {
-        (p, s) for p in (algo, "biesel_sine", "zero") for s in (1000, 1001)}
+        (p, s) for p in (algo, *baseline_names("sph_gym/WaveMachine-v0")) for s in (1000, 1001)}
     if algo == "ppo":       # zero_init_action (rllib_ppo.yml) and lr 0: the agent is the base
         by = {(r["policy"], r["seed"]): float(r["return"]) for r in ev}
         for seed in ("1000", "1001"):
