@@ -204,7 +204,7 @@ def plot(args):
         ax[0, col].legend(fontsize=7)
         ax[1, col].set_xlabel("t (s)")
     ax[0, 0].set_ylabel("wall position (mm)")
-    ax[1, 0].set_ylabel("wave energy / E_0")
+    ax[1, 0].set_ylabel("surface energy about its mean / E_0")
     fig.tight_layout()
     fig.savefig(args.png, dpi=110)
     print(f"wrote {args.png}")
