@@ -199,7 +199,8 @@ def make_env(env_id, env_kwargs=None, env_wrapper=None, threads=None):
     if "threads" in kw:
         raise ValueError("env_kwargs may not set 'threads' in a Ray worker: the worker's CPU "
                          "share sets it (pass threads= to make_env instead)")
-    kw["threads"] = worker_threads() if threads is None else threads
+    if kw.get("backend", "sph") == "sph":      # the linear backend runs no Numba kernels
+        kw["threads"] = worker_threads() if threads is None else threads
     with _BuildLock():
         env = gym.make(env_id, **kw)
         env.reset(seed=0)        # settles (or loads the settled state) under the lock too

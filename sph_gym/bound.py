@@ -41,7 +41,7 @@ def linear_twin(env):
     if getattr(e, "backend", None) == "linear":
         return e
     kwargs = dict(e.init_kwargs)
-    for k in ("threads", "cache_dir", "render_mode"):
+    for k in ("threads", "cache_dir", "render_mode", "settle_seconds"):
         kwargs.pop(k, None)
     kwargs["backend"] = "linear"
     return type(e)(**kwargs)

@@ -168,6 +168,8 @@ def test_linear_backend_refusals():
         gym.make("sph_gym/WaveAbsorb-v0", backend="fem")
     with pytest.raises(ValueError, match="modes must be"):
         gym.make("sph_gym/WaveAbsorb-v0", backend="linear", modes=(0,))
+    with pytest.raises(ValueError, match="threads, cache_dir and settle_seconds apply"):
+        gym.make("sph_gym/WaveAbsorb-v0", backend="linear", threads=1)
     with pytest.raises(ValueError, match="needs backend='linear'"):
         gym.make("sph_gym/StrokeLimitedAbsorb-v0", reward="modal_energy")
     with pytest.raises(ValueError, match="tuned settings"):

@@ -80,6 +80,9 @@ class FlumeEnv(gym.Env):
                 raise ValueError("backend='linear' has one moving wall: far_paddle is not modelled")
             if wm.name not in ("piston", "flap"):
                 raise ValueError(f"backend='linear' knows the piston and the flap, got paddle={paddle!r}")
+            if threads is not None or cache_dir is not None or settle_seconds != 1.0:
+                raise ValueError("threads, cache_dir and settle_seconds apply to backend='sph' "
+                                 "only: the linear model compiles nothing and starts still")
         elif (linear_modes, linear_zeta, linear_substep) != (32, 0.0, 0.01):
             raise ValueError("linear_modes, linear_zeta and linear_substep apply to backend='linear' only")
         if far_paddle is not None and not isinstance(far_paddle, dict):
