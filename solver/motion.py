@@ -196,14 +196,17 @@ class Commanded(Motion):
         v_old, x_old = self._v, self._x
         a = self.max_accel
         v = max(-self.max_speed_, min(self.max_speed_, self._target(t)))
-        # brake so the wall stops inside its stroke: the largest speed from which a discrete
-        # constant deceleration a stops within the remaining room
-        room_hi = max(self.max_offset_ - x_old, 0.0)
-        room_lo = max(self.max_offset_ + x_old, 0.0)
-        h = 0.5 * a * dt
-        v = min(v, -h + math.sqrt(h * h + 2 * a * room_hi))
-        v = max(v, h - math.sqrt(h * h + 2 * a * room_lo))
-        v = min(max(v, v_old - a * dt), v_old + a * dt)     # acceleration limit last
+        # brake so the wall stops inside its stroke: the largest v with v^2 <= 2 a R, R the room
+        # left *after* this step's travel, x_old + (v_old + v) dt / 2. A state with v^2 <= 2 a R
+        # stays so under full deceleration (whatever the next dt), so the acceleration limit
+        # below never undoes it and the wall never reaches past its stroke: the position clamp
+        # is round-off only, and the velocity integrates to the position exactly
+        ad = a * dt
+        room_hi = self.max_offset_ - x_old - 0.5 * v_old * dt
+        room_lo = self.max_offset_ + x_old + 0.5 * v_old * dt
+        v = min(v, 0.5 * (-ad + math.sqrt(max(ad * ad + 8.0 * a * room_hi, 0.0))))
+        v = max(v, -0.5 * (-ad + math.sqrt(max(ad * ad + 8.0 * a * room_lo, 0.0))))
+        v = min(max(v, v_old - ad), v_old + ad)     # acceleration limit last
         x = x_old + 0.5 * (v_old + v) * dt
         x = max(-self.max_offset_, min(self.max_offset_, x))
         self._a = (v - v_old) / dt

@@ -257,3 +257,26 @@ def test_bound_of_each_reward_replays_and_beats_the_absorber(reward):
     b = optimal_control_bound(env, seed=2)
     assert replay(env, b, seed=2) == pytest.approx(b.value, abs=1e-6)
     assert b.value > rollout(env, TunedAbsorber(env), seed=2)[0]
+
+
+def test_actuator_never_reaches_past_its_stroke():
+    """The wall brakes on the room left after each step's own travel, so no command sequence
+    (random, bang-bang) takes it past its stroke and the position the modal model integrates
+    from the velocity is the wall's reported one; a plan made for a longer stroke, played
+    open loop, therefore cannot beat the bound (it did when the wall could slide past its end
+    and the clamp hid it)."""
+    env = _short()
+    u = env.unwrapped
+    rng = np.random.default_rng(0)
+    for ep in range(6):
+        env.reset(seed=ep)
+        for _ in range(60):
+            a = rng.choice([-1.0, 1.0]) if ep % 2 else rng.uniform(-1, 1)
+            _, _, _, _, info = env.step(np.array([a], np.float32))
+            assert abs(info["wall_position"]) <= u.max_stroke + 1e-12
+            assert u.tank.X == pytest.approx(info["wall_position"], abs=1e-12)
+    plan = optimal_control_bound(_short(max_stroke=0.011), seed=0, knots="interval")
+    cmds = plan.velocity.reshape(plan.n_steps, plan.substeps)[:, -1] / u.max_speed
+    env.reset(seed=0)
+    R = sum(env.step(np.array([np.clip(c, -1, 1)], np.float32))[1] for c in cmds)
+    assert R < optimal_control_bound(env, seed=0).value
