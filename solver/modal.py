@@ -242,11 +242,10 @@ class ModalSimulation:
         tr = self._transition(h)
         for v in velocities:
             self.tank.step(h, float(v), tr)
-        w = self.wall
-        w._x, w._v, w._a = self.tank.X / self.lever, self.tank.U / self.lever, 0.0
         self.time += h * len(velocities)
-        w._t = self.time
         self.n_steps += len(velocities)
+        self.wall.set_state(dict(self.wall.state(), _x=self.tank.X / self.lever,
+                                 _v=self.tank.U / self.lever, _a=0.0, _t=self.time))
 
     def command_wall(self, u, duration, plane=None):
         self.wall.command(u, duration)

@@ -13,18 +13,17 @@ backend -- a causal agent, a scripted baseline, anything -- and its normalised s
 
     s = (R - R_baseline) / (R_bound - R_baseline)
 
-is at most 1 there. In SPH it is the reference the issue asks for, not a strict bound: SPH
-is not the linear model (its waves are damped, dispersed and nonlinear; ``validate``).
+is at most 1 there. In SPH it is a reference, not a strict bound: SPH is not the linear model
+(its waves are damped, dispersed and nonlinear).
 
 The QP is solved with Clarabel (an interior-point solver: the optimum to ~1e-8, which a bound
 needs), as a sparse problem in the states and the velocities (n_steps (2 n_modes + 2) + n_steps
-m variables), in about a second for a 10 s episode.
+m variables), in about 8 s for a 10 s episode of StrokeLimitedAbsorb-v0.
 """
 import math
 import time
 
 import numpy as np
-
 
 
 def _require_clarabel():
@@ -48,8 +47,8 @@ def linear_twin(env):
 
 
 def reward_operator(env):
-    """(C1, C0): the step reward is -|C1 s_k + C0 s_(k-1)|^2 for the linear model's states s =
-    (a, a', X, U) at this control instant and the last (the episode's E_0 is part of it)."""
+    """C: the step reward is -|C s|^2 for the linear model's state s = (a, a', X, U) at the
+    control instant (the episode's E_0 is part of it)."""
     e = env.unwrapped
     tank = e.tank
     n = tank.n_modes
@@ -66,11 +65,11 @@ def reward_operator(env):
         C[n:, n:2 * n] = np.diag(1.0 / tank.omega)
         C[n:, 2 * n + 1] = -tank.c / tank.omega
         w = 0.25 * ph.rho0 * ph.g * e.length * e.scene.width / e.e0
-        return math.sqrt(w) * C, np.zeros((2 * n, ns))
+        return math.sqrt(w) * C
     if e.reward_kind == "surface_waves":
         B[:, 2 * n] = 0.0
     w = 0.5 * ph.rho0 * ph.g * e.scene.width * (e.length / e.n_bins) / e.e0
-    return math.sqrt(w) * B, np.zeros((e.n_bins, ns))
+    return math.sqrt(w) * B
 
 
 class Bound:
@@ -114,7 +113,7 @@ def optimal_control_bound(env, seed=None, options=None, knots="substep"):
     n = tank.n_modes
     ns = 2 * n + 2
     A, Bu, Xs = tank.interval_map(h, m)
-    C1, C0 = reward_operator(tw)
+    C = reward_operator(tw)
     s0 = tank.state_vector()
     vmax, amax, xmax = tw.max_speed, tw.max_accel, tw.max_stroke
     # the actuator's limits (SWL units), as the Commanded wall applies them (flap: via lever)
@@ -169,26 +168,9 @@ def optimal_control_bound(env, seed=None, options=None, knots="substep"):
     gs += [xmax - xconst, xmax + xconst]
     G = sp.vstack(Gs, format="csc")
     g = np.concatenate(gs)
-    # objective: sum_k |C1 s_k + C0 s_(k-1)|^2 (Clarabel minimises 1/2 z' P z + q' z);
-    # s_0 is known, so the first term is |C1 s_1 + c|^2 with c = C0 s_0
-    Q11, Q00, Q10 = C1.T @ C1, C0.T @ C0, C1.T @ C0
-    rows, cols, vals = [], [], []
-
-    def add(i, j, mat):          # block (s_i, s_j) of the full symmetric Hessian
-        r_, c_ = np.nonzero(mat)
-        rows.append(xi(i) + r_); cols.append(xi(j) + c_); vals.append(2.0 * mat[r_, c_])
-
-    for k in range(1, K + 1):
-        add(k, k, Q11)
-        if k > 1:
-            add(k - 1, k - 1, Q00)
-            add(k, k - 1, Q10)
-            add(k - 1, k, Q10.T)
-    P = sp.triu(sp.csc_matrix((np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))),
-                              shape=(nz, nz)), format="csc")
-    qvec = np.zeros(nz)
-    c_first = C0 @ s0
-    qvec[xi(1):xi(1) + ns] = 2.0 * C1.T @ c_first
+    # objective: sum_k s_k' C'C s_k (Clarabel minimises 1/2 z' P z), upper triangle
+    Qs = sp.csc_matrix(np.triu(2.0 * (C.T @ C)))
+    P = sp.block_diag([Qs] * K + [sp.csc_matrix((nu, nu))], format="csc")
     n_eq = nx
     if knots == "interval" and m > 1:
         # u_kj = (1 - j/m) u_(k-1)m + (j/m) u_km within each interval (u_0 = U(0))
@@ -219,7 +201,7 @@ def optimal_control_bound(env, seed=None, options=None, knots="substep"):
     settings.tol_gap_abs = settings.tol_gap_rel = 1e-10
     settings.tol_feas = 1e-10
     t0 = time.perf_counter()
-    solver = clarabel.DefaultSolver(P, qvec, Acon, b, cones, settings)
+    solver = clarabel.DefaultSolver(P, np.zeros(nz), Acon, b, cones, settings)
     sol = solver.solve()
     dt_solve = time.perf_counter() - t0
     status = str(sol.status)
@@ -228,9 +210,7 @@ def optimal_control_bound(env, seed=None, options=None, knots="substep"):
     z = np.asarray(sol.x)
     S = z[:nx].reshape(K, ns)
     u = z[nx:]
-    prev = np.vstack([s0[None], S[:-1]])
-    y = S @ C1.T + prev @ C0.T
-    ratios = np.sum(y * y, axis=1)
+    ratios = np.sum((S @ C.T) ** 2, axis=1)
     return Bound(value=-float(np.sum(ratios)), rewards=-ratios, velocity=u, substep=h,
                  status=status, solve_seconds=dt_solve, max_energy_ratio=float(ratios.max()),
                  n_steps=K, substeps=m, e0=tw.e0, knots=knots)

@@ -269,7 +269,6 @@ class WaveAbsorbEnv(FlumeEnv):
                 **getattr(self, "_disturbance_info", {})}
 
 
-
 class StrokeLimitedAbsorbEnv(WaveAbsorbEnv):
     """
     ## Description
@@ -278,8 +277,8 @@ class StrokeLimitedAbsorbEnv(WaveAbsorbEnv):
     and an absorbing wall whose stroke is +-10 mm -- a quarter of what the classic linear absorber
     asks for. The linear absorber saturates at the end of its stroke and stalls there; the
     optimum (``sph_gym.bound``) moves the wall in phase with the wave while keeping it inside
-    its stroke, and takes out 17-24 % more energy than the best-tuned linear absorber in
-    linear theory. Here there is room for a learned controller.
+    its stroke, and scores about 20 % better than the best-tuned absorber in linear theory
+    (-25.86 against -32.16 on seeds 1000-1029). Here there is room for a learned controller.
 
     ## Action Space
     ``Box(-1, 1, (1,), float32)``: the wall's velocity command as a fraction of ``max_speed``
