@@ -92,19 +92,33 @@ class Zero:
 
 class LinearAbsorber:
     """The classic linear absorber: the wall moves with the shallow-water particle velocity of
-    a wave arriving at it, U = -gain sqrt(g/d) eta_wall (wall at x = 0 facing +x).
+    a wave arriving at it, U = -gain G_0 eta_wall (wall at x = 0 facing +x), G_0 the long-wave
+    gain of the paddle (``solver.wavegen.shallow_absorption_gain``): sqrt(g/d) for a piston,
+    2 sqrt(g/d) for a flap (U its speed at the still-water level; a flap's face sweeps half
+    the flux per unit of that speed). ``gain`` None: the paddle's default (``DEFAULT_GAIN``):
+    1 for a piston; 0.75 for a flap, because with the env's 50 ms control interval (the
+    command's ramp is a delay) the flap's loop is unstable above ~0.85 of the long-wave gain
+    (WaveAbsorb-v1, linear backend, mode 1 at 0.018 m: -7.7 at 0.75, -11.2 at 0.85, -51 at
+    0.9, -151 at 1; with 10 ms intervals 1 is best). Modes 1-3 at 0.75: -7.67 / -14.00 /
+    -20.13; with the piston's gain (0.5 of the flap's) -9.60 / -14.94 / -20.18.
 
     ``deadband`` (m, default 0): elevations within +-deadband count as calm, and the band is
     subtracted from larger ones (a continuous soft threshold), so that the SPH surface's
     particle-scale noise (~0.1 dx) does not jitter the wall."""
 
-    def __init__(self, env, gain=1.0, deadband=0.0):
+    DEFAULT_GAIN = {"piston": 1.0, "flap": 0.75}
+
+    def __init__(self, env, gain=None, deadband=0.0):
         self.env = env.unwrapped
+        if gain is None:
+            gain = self.DEFAULT_GAIN.get(self.env.paddle, 1.0)
         if not (math.isfinite(gain) and gain > 0):
             raise ValueError(f"gain must be a finite number > 0, got {gain!r}")
         if not (math.isfinite(deadband) and 0 <= deadband < self.env.depth):
             raise ValueError(f"deadband must be in [0, depth) m, got {deadband!r}")
         self.gain, self.deadband = float(gain), float(deadband)
+        from solver.wavegen import shallow_absorption_gain
+        self.g0 = shallow_absorption_gain(self.env.paddle, self.env.depth, self.env.scene.physics.g)
 
     def reset(self, obs=None, info=None):
         pass
@@ -113,7 +127,7 @@ class LinearAbsorber:
         e = self.env
         eta = e.wall_elevation()
         eta = math.copysign(max(abs(eta) - self.deadband, 0.0), eta)
-        u = -self.gain * math.sqrt(e.scene.physics.g / e.depth) * eta
+        u = -self.gain * self.g0 * eta
         return np.array([np.clip(u / e.max_speed, -1, 1)], dtype=np.float32)
 
 
@@ -127,8 +141,8 @@ class Awas:
     far-field elevation at the paddle, eta_target = m V_target / w, m = H/S of Biesel) and the
     gain is tuned to the target period, w / m(kd) (``solver.wavegen.absorption_gain``); on
     WaveAbsorb the target is still water and the gain is tuned to ``incident_period`` for
-    the "paddle" disturbance, else the shallow-water sqrt(g/d) (the linear absorber's, which
-    is right for the long sloshing modes). ``gain`` (1/s) overrides it; ``drift_time`` (s,
+    the "paddle" disturbance, else the linear absorber's default (sqrt(g/d) for a piston,
+    1.5 sqrt(g/d) for a flap; ``LinearAbsorber``). ``gain`` (1/s) overrides it; ``drift_time`` (s,
     default 10 target or incident periods, 0 = off) pulls the wall back to its target
     position so the absorber's low-frequency errors do not walk it to the end of its stroke."""
 
@@ -160,8 +174,9 @@ class Awas:
             self.gain = self._gain
         elif period is not None:
             self.gain = wavegen.absorption_gain(e.paddle, period, e.depth, g)
-        else:
-            self.gain = math.sqrt(g / e.depth)
+        else:       # the linear absorber's default gain (stable with the control delay)
+            self.gain = (LinearAbsorber.DEFAULT_GAIN.get(e.paddle, 1.0)
+                         * wavegen.shallow_absorption_gain(e.paddle, e.depth, g))
         ref = period if period is not None else 2.0 * e.length / math.sqrt(g * e.depth)
         self.drift_time = 10.0 * ref if self._drift is None else self._drift
 
@@ -230,6 +245,22 @@ class PlayedMotion:
         return np.array([np.clip(u / self.env.max_speed, -1, 1)], dtype=np.float32)
 
 
+def steady_state_score(env, policy, seed=None, options=None):
+    """(return, steady-state score) of one episode of a WaveMachine-type env: the score is the
+    mean step reward over the steps whose ``info["steady_state"]`` is true (NaN if none)."""
+    steady = []
+    obs, info = env.reset(seed=seed, options=options)
+    policy.reset(obs, info)
+    total = 0.0
+    while True:
+        obs, r, term, trunc, info = env.step(policy(obs, info))
+        total += r
+        if info.get("steady_state"):
+            steady.append(r)
+        if term or trunc:
+            return total, (float(np.mean(steady)) if steady else float("nan"))
+
+
 def rollout(env, policy, seed=None, options=None, record=None):
     """Run one episode; returns (return, n_steps, last info). ``record(env, obs, info)`` is
     called after reset and every step (for probes and frames)."""
@@ -252,6 +283,15 @@ def rollout(env, policy, seed=None, options=None, record=None):
 BASELINES = {"biesel_sine": BieselSine, "tuned_biesel": TunedBiesel,
              "linear_absorber": LinearAbsorber, "awas": Awas, "tuned_absorber": TunedAbsorber,
              "zero": Zero}
+
+
+def _mpc(env):
+    from agents.mpc import ModelPredictive    # scipy and clarabel, loaded when asked for
+    return ModelPredictive(env)
+
+
+# the model-based controllers (they solve a QP on the linear model at every step)
+BASELINES["mpc"] = _mpc
 
 
 def make_baseline(name, env):

@@ -15,7 +15,7 @@ backend, seeds apart from the evaluation's; prints the grid and the best cell (w
 first call's compile or cache load reported apart) and the bound's solve time, with the two
 backends' returns on the same episode beside them (how far the model is from SPH).
 ``table``: on the held-out seeds, per backend (and SPH resolution): the bound (linear model),
-the bound's motion played open loop, the tuned absorber, the linear absorber, zero, and any
+the bound's motion played open loop, the model-predictive controller (``agents.mpc``), the tuned absorber, the linear absorber, zero, and any
 ``--model`` (SB3 zip; its folder's config.json says its wrapper): mean return with its 95 %
 interval, and the normalised score s = (R - R_tuned) / (R_bound - R_tuned) per seed, paired.
 Writes stroke_limited_<backend>_<d>.csv and appends to stroke_limited.md.
@@ -89,6 +89,7 @@ def load_model(path, env):
 
 def table(args):
     from agents.baselines import LinearAbsorber, PlayedMotion, TunedAbsorber, Zero, rollout
+    from agents.mpc import ModelPredictive
     from sph_gym.bound import optimal_control_bound
     seeds = list(range(args.seed, args.seed + args.episodes))
     lin = make("linear")
@@ -106,7 +107,8 @@ def table(args):
     for backend in args.backend:
         for dd in (args.d_over_dx if backend == "sph" else [None]):
             env = make(backend, dd)
-            pols = {"best commands": None, "tuned_absorber": TunedAbsorber(env),
+            pols = {"best commands": None, "mpc": ModelPredictive(env),
+                    "tuned_absorber": TunedAbsorber(env),
                     "linear_absorber": LinearAbsorber(env), "zero": Zero(env)}
             envs = {}
             for mp in args.model:

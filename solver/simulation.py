@@ -354,6 +354,31 @@ class Simulation:
             raise ValueError("v must be finite")
         self._v[:] = v[self._pid]
 
+    def set_fluid(self, x, p):
+        """Move the particles to ``x`` (shape (n, dim), particle-id order) with the densities
+        of pressure ``p`` (Pa, shape (n,); the scheme's equation of state), then rebuild the
+        neighbour lists and evaluate the forces, as a new initial state (a disturbed surface:
+        give p hydrostatic for the new surface so the fluid starts near rest). Velocities are
+        kept (``set_velocity`` sets them)."""
+        x = np.asarray(x, dtype=np.float64)
+        p = np.asarray(p, dtype=np.float64)
+        if x.shape != (self.n, self.dim):
+            raise ValueError(f"x must have shape ({self.n}, {self.dim}) (particles, dim), "
+                             f"got {x.shape}")
+        if p.shape != (self.n,):
+            raise ValueError(f"p must have shape ({self.n},), got {p.shape}")
+        if not (np.isfinite(x).all() and np.isfinite(p).all()):
+            raise ValueError("x and p must be finite")
+        lo, hi = np.asarray(self.scene.tank_lo, float), np.asarray(self.scene.tank_hi, float)
+        out = np.nonzero(((x < lo) | (x > hi)).any(axis=1))[0]
+        if len(out):
+            raise ValueError(f"x must lie inside the tank {lo.tolist()} ... {hi.tolist()}; "
+                             f"particle {int(out[0])} is at {x[out[0]].tolist()}")
+        self._x[:] = x[self._pid]
+        self._rho[:] = self.scheme.initial_density(p[self._pid])
+        self.rebuild_neighbours()
+        self.scheme.evaluate()
+
     # ---------------------------------------------------------------- diagnostics
     def surface_heights(self, x_edges):
         """Free-surface height above the floor (m) in each x bin (width-averaged in 3-D)."""

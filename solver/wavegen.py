@@ -361,6 +361,15 @@ def absorption_gain(paddle, period, depth, g=theory.G):
     return 2 * math.pi / period / wavemakers.get(paddle).transfer(kd)
 
 
+def shallow_absorption_gain(paddle, depth, g=theory.G):
+    """The absorber's gain (1/s) for long waves, the kd -> 0 limit of ``absorption_gain``: the
+    wall's SWL speed that carries a long wave's flux sqrt(g d) eta, over eta. sqrt(g/d) for a
+    piston (its whole face moves), 2 sqrt(g/d) for a flap hinged on the floor (its face sweeps
+    half the depth's flux per SWL speed)."""
+    kd = 1e-4
+    return math.sqrt(g / depth) * kd / wavemakers.get(paddle).transfer(kd)
+
+
 @dataclass
 class Absorbing(Commanded):
     """Active wave absorption at the paddle (AWAS): the paddle's SWL velocity is commanded

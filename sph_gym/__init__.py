@@ -24,8 +24,9 @@ ENV_KWARGS = {
     # WaveAbsorb with defects of v0 fixed: the reward does not count the mean level the wall's
     # offset raises, E_0 is linear theory's for both backends, and the observation carries the
     # surface's rate and the time (v0's is the same for every disturbance at reset and not
-    # Markov)
-    "sph_gym/WaveAbsorb-v1": {"reward": "surface_waves", "observe_rate": True, "time_feature": True},
+    # Markov), and the "hump" disturbance starts as the hump (v0's modes peak at different times)
+    "sph_gym/WaveAbsorb-v1": {"reward": "surface_waves", "observe_rate": True, "time_feature": True,
+                              "hump_start": "raised"},
 }
 ENV_IDS = tuple(ENVS)
 

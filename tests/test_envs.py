@@ -284,3 +284,63 @@ def test_human_render_window(monkeypatch):
     env.step(np.zeros(1, dtype=np.float32))        # human mode renders inside step
     assert env.unwrapped._renderer.window is not None
     env.close()
+
+
+def test_wave_absorb_amplitude_options_and_units():
+    """options 'amplitude' (m) and 'relative_amplitude' (fraction of depth, as amplitude_range)
+    give the same episode; out of range, both at once, or on the 'paddle' disturbance they
+    raise ValueError naming the option."""
+    env = gym.make("sph_gym/WaveAbsorb-v1", backend="linear")
+    _, a = env.reset(seed=0, options={"mode": 1, "amplitude": 0.015})
+    _, b = env.reset(seed=0, options={"mode": 1, "relative_amplitude": 0.05})
+    assert a["amplitude"] == pytest.approx(b["amplitude"], rel=1e-12)
+    assert a["initial_energy"] == pytest.approx(b["initial_energy"], rel=1e-12)
+    for opts, msg in (({"amplitude": 0.1}, "amplitude"), ({"relative_amplitude": 0.2}, "amplitude"),
+                      ({"amplitude": 0.01, "relative_amplitude": 0.03}, "not both")):
+        with pytest.raises(ValueError, match=msg):
+            env.reset(seed=0, options=opts)
+    paddle = gym.make("sph_gym/WaveAbsorb-v0", disturbance="paddle", threads=1)
+    with pytest.raises(ValueError, match="paddle"):
+        paddle.reset(seed=0, options={"amplitude": 0.01})
+
+
+def test_wave_machine_steady_state_score():
+    """The steady-state score counts the steps after the target wave has reached the probe and
+    the fit window has filled (the same time for every policy): the tuned Biesel sine's is near
+    0 (measured -0.018 on seed 1000 over 10 s) while its return is dominated by the start-up;
+    zero action's is near -1."""
+    from agents.baselines import make_baseline, steady_state_score
+    env = gym.make("sph_gym/WaveMachine-v0", episode_seconds=6.0)
+    R, S = steady_state_score(env, make_baseline("tuned_biesel", env), seed=1000)
+    t_s = env.unwrapped.steady_start
+    assert 2.0 < t_s < 5.0
+    assert -0.06 < S <= 0 and R / 120 < 5 * S        # the start-up dominates the return
+    R0, S0 = steady_state_score(env, make_baseline("zero", env), seed=1000)
+    assert env.unwrapped.steady_start == t_s
+    assert S0 == pytest.approx(-1.0, abs=0.08)
+
+
+def test_raised_hump_forms_on_both_backends():
+    """WaveAbsorb-v1's hump starts as the hump, at rest: the surface at reset holds its
+    potential energy (linear backend: 99.7 % of E_0, the bins' averaging; SPH: 89 %, the
+    particles moved by linear theory's displacement of each mode) with its crest at the
+    centre, and SPH's step rewards then follow the model's (measured mean |difference| 0.03
+    over 20 steps)."""
+    opts = {"amplitude": 0.02, "centre": 0.6}
+    runs = {}
+    for backend in ("linear", "sph"):
+        kw = {"backend": "linear"} if backend == "linear" else {"threads": 1}
+        env = gym.make("sph_gym/WaveAbsorb-v1", disturbance="hump", **kw)
+        _, info = env.reset(seed=0, options=opts)
+        e = env.unwrapped
+        eta = e.heights()
+        assert abs(e.x_centres[int(np.argmax(eta))] - 0.6) < 0.05
+        rs = [env.step(np.zeros(1))[1] for _ in range(20)]
+        runs[backend] = (info["energy"] / info["initial_energy"], np.array(rs))
+    assert runs["linear"][0] > 0.97
+    assert runs["sph"][0] == pytest.approx(runs["linear"][0], rel=0.15)
+    assert np.mean(np.abs(runs["sph"][1] - runs["linear"][1])) < 0.08
+    # v0's hump starts flat and never forms as such
+    v0 = gym.make("sph_gym/WaveAbsorb-v0", disturbance="hump", backend="linear")
+    _, info = v0.reset(seed=0, options=opts)
+    assert info["energy"] / info["initial_energy"] < 1e-6

@@ -108,6 +108,28 @@ def test_set_velocity_checks_and_sets():
         sim.particles.x[0, 0] = 1.0
 
 
+def test_set_fluid_checks_and_sets():
+    """set_fluid moves the particles (id order) with the density of the given pressure, and
+    refuses a wrong shape, a non-finite value or a particle outside the tank, naming it."""
+    sim = Simulation(scenes.hydrostatic_tank(dx=0.03))
+    st = sim.state
+    x = st.x.copy()
+    x[4, 0] += 0.004
+    sim.set_fluid(x, st.p)
+    np.testing.assert_allclose(sim.state.x, x, rtol=0, atol=0)
+    np.testing.assert_allclose(sim.state.rho, st.rho, rtol=1e-12)
+    with pytest.raises(ValueError, match="shape"):
+        sim.set_fluid(x[:-1], st.p)
+    with pytest.raises(ValueError, match="p must have shape"):
+        sim.set_fluid(x, st.p[:-1])
+    with pytest.raises(ValueError, match="finite"):
+        sim.set_fluid(np.full_like(x, np.nan), st.p)
+    bad = x.copy()
+    bad[7, -1] = -1.0
+    with pytest.raises(ValueError, match="particle 7"):
+        sim.set_fluid(bad, st.p)
+
+
 def test_commanded_limits():
     m = Commanded(0.05, 0.2, 1.0)
     m.reset()

@@ -280,3 +280,22 @@ def test_actuator_never_reaches_past_its_stroke():
     env.reset(seed=0)
     R = sum(env.step(np.array([np.clip(c, -1, 1)], np.float32))[1] for c in cmds)
     assert R < optimal_control_bound(env, seed=0).value
+
+
+def test_flap_absorber_uses_the_flaps_gain():
+    """A flap's face sweeps half a piston's flux per unit of its still-water speed: its
+    long-wave gain is 2 sqrt(g/d), and the linear absorber's default (0.75 of it, stable with
+    the 50 ms control delay) takes out more than the piston's gain did on modes 1-3 (linear
+    backend; measured -7.67 / -14.00 / -20.13 against -9.60 / -14.94 / -20.18)."""
+    from agents.baselines import LinearAbsorber
+    from solver.wavegen import absorption_gain, shallow_absorption_gain
+    g0 = math.sqrt(9.81 / 0.3)
+    assert shallow_absorption_gain("piston", 0.3) == pytest.approx(g0, rel=1e-6)
+    assert shallow_absorption_gain("flap", 0.3) == pytest.approx(2 * g0, rel=1e-6)
+    assert absorption_gain("flap", 60.0, 0.3) == pytest.approx(2 * g0, rel=1e-3)
+    env = gym.make("sph_gym/WaveAbsorb-v1", backend="linear", paddle="flap")
+    for mode in (1, 2, 3):
+        o = {"mode": mode, "amplitude": 0.018}
+        new = rollout(env, LinearAbsorber(env), seed=0, options=o)[0]
+        old = rollout(env, LinearAbsorber(env, gain=0.5), seed=0, options=o)[0]
+        assert new > old, (mode, new, old)

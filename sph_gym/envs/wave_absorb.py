@@ -23,6 +23,9 @@ INCIDENT_MOTIONS = ("sine", "second_order", "jonswap", "pierson_moskowitz")
 REWARDS = ("surface", "surface_waves", "modal_energy")
 HUMP_MODES = 8            # sloshing modes the "hump" is decomposed on
 HUMP_CENTRE = (0.3, 0.9)  # range of the hump's centre, fractions of the tank length
+# "rising": flat, each mode's velocity field (v0: the modes peak at different times, so the
+# hump never forms as such); "raised": the surface starts as the hump, at rest
+HUMP_STARTS = ("rising", "raised")
 
 
 class WaveAbsorbEnv(FlumeEnv):
@@ -57,8 +60,12 @@ class WaveAbsorbEnv(FlumeEnv):
     incident waves:
     * ``"slosh"``: one sloshing mode n ~ U{1, 2, 3} of amplitude ~ U(amplitude_range) x depth;
     * ``"hump"``: a Gaussian hump of random amplitude and centre (in [0.3, 0.9] length, width
-      ~ depth), decomposed on the first 8 sloshing modes, each started with the velocity field
-      that raises it to its share of the hump.
+      ~ depth), decomposed on the first 8 sloshing modes. ``hump_start="rising"`` (v0): each
+      mode started flat with the velocity field that raises it to its share of the hump (the
+      modes peak at different times, so the hump itself never forms); ``"raised"`` (v1): the
+      surface starts as the hump, at rest (SPH: the particles moved by linear theory's
+      displacement of each mode at its crest, with its pressure), and E_0 is its potential
+      energy.
     * ``"paddle"``: a Biesel sine piston replaces the far wall and sends regular waves of
       ``incident_height`` (default 0.06 d) and ``incident_period`` (default 1.2 s at 0.3 m)
       toward the agent's wall; E_0 is then the energy of that wave filling the tank,
@@ -68,14 +75,17 @@ class WaveAbsorbEnv(FlumeEnv):
       (second-order regular waves), or an irregular sea, "jonswap" / "pierson_moskowitz",
       with Hm0 = ``incident_height`` and Tp = ``incident_period``, its phases drawn from
       ``self.np_random`` at every reset (E_0 = rho g Hm0^2 / 16 * length).
-    ``reset(options={"mode": n, "amplitude": a, "centre": x})`` fixes the draw.
+    ``reset(options={"mode": n, "amplitude": a, "centre": x})`` fixes the draw: ``amplitude``
+    in metres, or ``relative_amplitude`` as a fraction of the depth (the units of
+    ``amplitude_range``), at most 0.15 depth; ``centre`` in metres.
 
     ## Episode End
     ``truncated`` after ``episode_seconds`` (default 10 s); never ``terminated``. Solver failures
     raise ``solver.SimulationError``.
 
     ## Versions
-    * v1: ``reward="surface_waves"`` (E = the surface's potential energy about its mean level:
+    * v1: ``hump_start="raised"`` (the "hump" disturbance starts as the hump, at rest),
+      ``reward="surface_waves"`` (E = the surface's potential energy about its mean level:
       the mean level's rise by the wall's displacement is not a wave; E_0 linear theory's,
       the same for both backends; an untouched mode averages -1/2 per step), ``observe_rate=True`` (the bins' rates over the
       last interval follow the elevations) and ``time_feature=True`` (time / episode_seconds
@@ -91,7 +101,8 @@ class WaveAbsorbEnv(FlumeEnv):
     default (0.03, 0.08), at most 0.15), ``modes`` (the sloshing modes "slosh" draws from,
     default (1, 2, 3)), ``reward`` ("surface", "surface_waves", or "modal_energy": the linear model's exact
     wave energy, kinetic included, for training on ``backend="linear"``), ``observe_rate`` and
-    ``time_feature`` (see Versions), ``backend`` ("sph" or "linear": the modal model of
+    ``time_feature`` (see Versions), ``hump_start`` ("rising" or "raised"; how the "hump"
+    disturbance starts, see Starting State), ``backend`` ("sph" or "linear": the modal model of
     ``solver.modal``, with ``linear_modes`` (32), ``linear_zeta`` (0) and ``linear_substep``
     (0.01 s); "slosh" and "hump" only), and for "paddle" ``incident_height`` (m, below half
     the breaking height), ``incident_period`` (s) and ``incident_motion``.
@@ -102,19 +113,24 @@ class WaveAbsorbEnv(FlumeEnv):
 
     def __init__(self, render_mode=None, *, disturbance="slosh", amplitude_range=(0.03, 0.08),
                  depth=0.3, length=None, incident_height=None, incident_period=None,
-                 incident_motion="sine", reward="surface", modes=(1, 2, 3), **kwargs):
+                 incident_motion="sine", reward="surface", modes=(1, 2, 3), hump_start="rising",
+                 **kwargs):
         # what made this env, so that its linear twin (sph_gym.bound) can be built alike
         self.init_kwargs = dict(render_mode=render_mode, disturbance=disturbance,
                                 amplitude_range=amplitude_range, depth=depth, length=length,
                                 incident_height=incident_height, incident_period=incident_period,
                                 incident_motion=incident_motion, reward=reward, modes=modes,
-                                **kwargs)
+                                hump_start=hump_start, **kwargs)
         check_choice("disturbance", disturbance, DISTURBANCES)
         check_choice("reward", reward, REWARDS)
         if reward == "modal_energy" and kwargs.get("backend", "sph") != "linear":
             raise ValueError("reward='modal_energy' is the linear model's exact energy: it needs "
                              "backend='linear' (score SPH runs with 'surface_waves')")
         self.reward_kind = reward
+        # how the "hump" disturbance starts (v1 registers "raised"; "slosh" and "paddle" do
+        # not read it)
+        check_choice("hump_start", hump_start, HUMP_STARTS)
+        self.hump_start = hump_start
         ar = tuple(float(a) for a in amplitude_range)
         if len(ar) != 2 or not (0 < ar[0] <= ar[1] <= 0.15):
             raise ValueError(f"amplitude_range must be (a_min, a_max) with 0 < a_min <= a_max <= 0.15 "
@@ -172,8 +188,24 @@ class WaveAbsorbEnv(FlumeEnv):
         ph = self.scene.physics
         d, L = self.depth, self.length
         amp = options.get("amplitude")
-        amp = float(rng.uniform(*self.amplitude_range)) * d if amp is None else float(amp)
+        rel = options.get("relative_amplitude")
+        if amp is not None and rel is not None:
+            raise ValueError("give options 'amplitude' (m) or 'relative_amplitude' (fraction of "
+                             "depth, the units of amplitude_range), not both")
+        if rel is not None:
+            amp = float(rel) * d
+        if amp is None:
+            amp = float(rng.uniform(*self.amplitude_range)) * d
+        else:
+            amp = float(amp)
+            if not (math.isfinite(amp) and 0 < amp <= 0.15 * d):
+                raise ValueError(f"options amplitude must be in (0, {0.15 * d:g}] m (0.15 depth; "
+                                 f"relative_amplitude in (0, 0.15]), got {amp!r} m")
         if self.disturbance == "paddle":
+            given = sorted(set(options) & {"amplitude", "relative_amplitude", "mode", "centre"})
+            if given:
+                raise ValueError(f"options {given} do not apply to disturbance='paddle' (its "
+                                 f"waves are set by incident_height / incident_period)")
             # still tank; the far paddle starts now. E_0: the incident regular wave filling the
             # tank, rho g H^2 / 8 per unit area (its surface energy is half of that)
             H = self.incident_height
@@ -203,8 +235,14 @@ class WaveAbsorbEnv(FlumeEnv):
             hump = amp * np.exp(-((xs - xc) / d) ** 2)
             modes = {n: 2.0 / L * np.trapezoid(hump * np.cos(n * math.pi * xs / L), xs)
                      for n in range(1, HUMP_MODES + 1)}
-            self._disturbance_info = {"centre": xc, "amplitude": amp}
+            self._disturbance_info = {"centre": xc, "amplitude": amp, "hump_start": self.hump_start}
         ph_e0 = 0.25 * ph.rho0 * ph.g * L * self.scene.width * sum(a * a for a in modes.values())
+        if self.disturbance == "hump" and self.hump_start == "raised":
+            self._raise_surface(modes)
+            # linear theory's potential energy of the raised surface (at rest: no kinetic part)
+            self.e0 = max(ph_e0, 1e-12)
+            self._e_s = self._energy()
+            return
         if self.backend == "linear":
             if max(modes) > self.tank.n_modes:
                 raise ValueError(f"the disturbance needs mode {max(modes)}; linear_modes must be "
@@ -232,6 +270,42 @@ class WaveAbsorbEnv(FlumeEnv):
             # particles' kinetic energy is 2-9 % below it, a mode-dependent scale)
             self.e0 = max(ph_e0, 1e-12)
         self._e_s = self._energy()
+
+    def _raise_surface(self, modes):
+        """Start from the surface eta = sum a_n cos(k_n x) at rest: the model's modes at
+        elevation a_n; in SPH every particle moved by linear theory's displacement of each mode
+        at its crest, zeta = a_n cos(k x) sinh(k z) / sinh(k d) up and
+        xi = -a_n sin(k x) cosh(k z) / sinh(k d) along (z above the floor; divergence-free, so
+        the particles' volumes -- what the surface measurement sums -- stay and the columns
+        under the crest hold more of them), with the pressure of the fluid at rest under that
+        surface: the settled one, less rho g zeta, plus rho g a_n cos(k x) cosh(k z) / cosh(k d)
+        (zero at the new surface, the standing wave's at its extreme)."""
+        L, d = self.length, self.depth
+        if self.backend == "linear":
+            if max(modes) > self.tank.n_modes:
+                raise ValueError(f"the disturbance needs mode {max(modes)}; linear_modes must be "
+                                 f">= {max(modes)}, got {self.tank.n_modes}")
+            for n, a_n in modes.items():
+                self.tank.a[n - 1] += a_n
+            return
+        ph = self.scene.physics
+        st = self.sim.state
+        x = st.x.copy()
+        z0 = self.scene.tank_lo[-1]
+        xs, zb = st.x[:, 0], st.x[:, -1] - z0
+        zeta = np.zeros(len(xs))
+        p = st.p.copy()
+        for n, a_n in modes.items():
+            k = n * math.pi / L
+            c, sn = np.cos(k * xs), np.sin(k * xs)
+            zeta_n = a_n * c * np.sinh(k * zb) / math.sinh(k * d)
+            x[:, 0] -= a_n * sn * np.cosh(k * zb) / math.sinh(k * d)
+            x[:, -1] += zeta_n
+            zeta += zeta_n
+            p += ph.rho0 * ph.g * a_n * c * np.cosh(k * zb) / math.cosh(k * d)
+        p -= ph.rho0 * ph.g * zeta
+        self.sim.set_fluid(x, p)
+        self.sim.set_velocity(np.zeros_like(st.v))
 
     def _surface_energy(self, remove_mean=False):
         eta = self.heights()

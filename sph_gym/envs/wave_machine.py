@@ -78,7 +78,13 @@ class WaveMachineEnv(FlumeEnv):
 
     ``info``: ``sim_time`` (s), ``wall_position`` (m), ``wall_velocity`` (m/s),
     ``wave_height`` (measured H, m), ``target_height``, ``target_period``, ``substeps`` (solver
-    steps in the interval), ``max_density_error``.
+    steps in the interval), ``max_density_error``, ``steady_start`` (s: when the target wave's
+    front, at the group velocity, has reached the probe and the reward's 2 T* window has filled
+    after it) and ``steady_state`` (sim_time >= steady_start). The *steady-state score* is the
+    mean reward over the steps with ``steady_state`` true (``agents.baselines
+    .steady_state_score``): the return is dominated by the start-up (97 % of the Biesel sine's
+    comes in the first 80 steps), the steady-state score says how well the wave is made once
+    it is there.
     """
 
     def __init__(self, render_mode=None, *, height_range=None, period_range=None, probe_depths=3.0,
@@ -135,6 +141,11 @@ class WaveMachineEnv(FlumeEnv):
         if not (self.target_height > 0 and self.target_period > 0):
             raise ValueError("options height and period must be > 0")
         self._probe = [(self.time, self.elevation(self.probe_x))]
+        # the steady state: the target wave's front (group velocity) has reached the probe and
+        # the reward's fit window has filled after it; a policy-independent time
+        self.steady_start = (self.probe_x / theory.group_velocity(self.target_period, self.depth,
+                                                                  self.scene.physics.g)
+                             + REWARD_WINDOW_PERIODS * self.target_period)
 
     def _after_step(self):
         self._probe.append((self.time, self.elevation(self.probe_x)))
@@ -165,7 +176,8 @@ class WaveMachineEnv(FlumeEnv):
 
     def _task_info(self):
         return {"wave_height": self.measured_wave()[0], "target_height": self.target_height,
-                "target_period": self.target_period}
+                "target_period": self.target_period, "steady_start": self.steady_start,
+                "steady_state": bool(self.time >= self.steady_start - 1e-9)}
 
     def _render_overlay(self):
         d = self.depth
