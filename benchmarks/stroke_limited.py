@@ -6,6 +6,7 @@ then the table of returns and normalised scores against the optimal-control boun
     python benchmarks/stroke_limited.py plot  [--seed 1000] [--model runs/.../best_model.zip]
     python benchmarks/stroke_limited.py table [--episodes 30] [--seed 1000] [--backend linear sph]
         [--d-over-dx 10] [--model runs/.../best_model.zip ...] [--out benchmarks/results]
+        [--policies NAME ...] [--bounds-from benchmarks/results/stroke_limited_linear.csv]
 
 ``tune``: a grid over the absorber U = -gain_factor sqrt(g/d) eta_wall - X / drift_time
 (``agents.baselines.Awas`` toward still water; drift_time 0 = no re-centring) on the linear
@@ -94,11 +95,23 @@ def table(args):
     seeds = list(range(args.seed, args.seed + args.episodes))
     lin = make("linear")
     bounds, best_commands = {}, {}
+    want_best = not args.policies or "best commands" in args.policies
     t0 = time.perf_counter()
+    if args.bounds_from:
+        # the bounds of an earlier table's CSV (the same seeds): a bound is ~8 s to solve
+        with open(args.bounds_from) as f:
+            known = {int(r["seed"]): float(r["bound"]) for r in csv.DictReader(f)}
+        missing = [s for s in seeds if s not in known]
+        if missing:
+            raise SystemExit(f"{args.bounds_from} has no bound for seeds {missing}")
+        bounds = {s: type("B", (), {"value": known[s], "max_energy_ratio": float("nan")})()
+                  for s in seeds}
     for s in seeds:
-        bounds[s] = optimal_control_bound(lin, seed=s)
-        # the best command sequence (what the env's actuator can play open loop)
-        best_commands[s] = optimal_control_bound(lin, seed=s, knots="interval")
+        if not args.bounds_from:
+            bounds[s] = optimal_control_bound(lin, seed=s)
+        if want_best:
+            # the best command sequence (what the env's actuator can play open loop)
+            best_commands[s] = optimal_control_bound(lin, seed=s, knots="interval")
     t_bound = (time.perf_counter() - t0) / len(seeds)
     print(f"bounds: {t_bound:.1f} s each; max E/E0 on the optima "
           f"{max(b.max_energy_ratio for b in bounds.values()):.2f} (the clip at 4 inactive)")
@@ -107,7 +120,7 @@ def table(args):
     for backend in args.backend:
         for dd in (args.d_over_dx if backend == "sph" else [None]):
             env = make(backend, dd)
-            pols = {"best commands": None, "mpc": ModelPredictive(env),
+            pols = {"best commands": None, "mpc": None,
                     "tuned_absorber": TunedAbsorber(env),
                     "linear_absorber": LinearAbsorber(env), "zero": Zero(env)}
             envs = {}
@@ -117,11 +130,13 @@ def table(args):
             if args.policies:
                 pols = {k: v for k, v in pols.items() if k in args.policies or k in envs
                         or (k == "tuned_absorber")}
+            if "mpc" in pols:
+                pols["mpc"] = ModelPredictive(env)
             R = {name: [] for name in pols}
             t0 = time.perf_counter()
             for s in seeds:
                 for name, pol in pols.items():
-                    if pol is None:
+                    if name == "best commands":
                         b = best_commands[s]
                         pol = PlayedMotion(env, b.velocity, b.substeps)
                     R[name].append(rollout(envs.get(name, env), pol, seed=s)[0])
@@ -230,8 +245,10 @@ def main(argv=None):
     b.add_argument("--d-over-dx", type=int, nargs="+", default=[10])
     b.add_argument("--model", nargs="*", default=[])
     b.add_argument("--out", default=os.path.join(HERE, "results"))
+    b.add_argument("--bounds-from", default=None,
+                   help="take the bounds from an earlier table's CSV (same seeds) instead of solving")
     b.add_argument("--policies", nargs="*", default=None,
-                   help="run only these scripted ones (names as in the table: 'best commands', "
+                   help="run only these scripted ones (names as in the table: 'best commands', mpc, "
                         "linear_absorber, zero); the tuned absorber and --model always run")
     args = p.parse_args(argv)
     {"tune": tune, "speed": speed, "table": table, "plot": plot}[args.cmd](args)

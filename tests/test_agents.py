@@ -250,3 +250,39 @@ def test_stroke_limited_trains_on_the_linear_backend_and_transfers_to_sph(tmp_pa
     env = gym.make(env_id, episode_seconds=1.0)            # SPH, as the transfer run
     R, *_ = rollout(env, TunedAbsorber(env), seed=1000)
     assert rows["tuned_absorber"] == pytest.approx(R, abs=1e-4)
+
+
+def test_distill_imitates_its_teacher_and_loads_like_a_trained_model(tmp_path):
+    """agents.distill (DAgger) on the linear backend with the tuned absorber as a cheap
+    teacher: the saved student loads through agents.evaluate's load_agent and, on a held-out
+    seed, acts like its teacher (commands within 0.05 of max_speed rms, return within 5 %)."""
+    import gymnasium as gym
+    import numpy as np
+
+    import sph_gym  # noqa: F401
+    from agents.baselines import TunedAbsorber, rollout
+    from agents.evaluate import load_agent
+    out = tmp_path / "d"
+    kw = {"backend": "linear", "episode_seconds": 4.0}
+    log = run(["agents.distill", "--teacher", "tuned_absorber", "--iterations", "2", "--episodes",
+               "3", "--epochs", "150", "--env-kwargs", json.dumps(kw), "--out", str(out)])
+    assert "saved" in log
+    cfg = json.loads((out / "config.json").read_text())
+    assert cfg["method"] == "dagger" and [r["samples"] for r in cfg["log"]] == [240, 480]
+    agent, cfg2, _ = load_agent(str(out / "model.zip"))
+    env = gym.make("sph_gym/StrokeLimitedAbsorb-v0", **kw)
+    teacher = TunedAbsorber(env)
+    obs, info = env.reset(seed=1000)
+    teacher.reset(obs, info)
+    diffs = []
+    while True:
+        a_t = float(teacher(obs, info)[0])
+        a_s = float(np.asarray(agent(obs, info)).reshape(-1)[0])
+        diffs.append(a_s - a_t)
+        obs, _, _, trunc, info = env.step(np.array([a_s], dtype=np.float32))
+        if trunc:
+            break
+    assert np.sqrt(np.mean(np.square(diffs))) < 0.05
+    R_t = rollout(env, TunedAbsorber(env), seed=1000)[0]
+    R_s = rollout(env, agent, seed=1000)[0]
+    assert R_s == pytest.approx(R_t, rel=0.05)
