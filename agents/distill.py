@@ -14,7 +14,8 @@ deterministic action against the teacher's). The student is a Stable-Baselines3 
 saved as ``model.zip`` + ``vecnormalize.pkl`` + ``config.json``: ``agents.evaluate``,
 ``benchmarks/stroke_limited.py table --model`` and ``agents.train`` (as a starting point) read
 it like any trained model. Seeds: episode j of iteration i resets with seed
-``seed + 1000 i + j`` (default seed 100000: away from the evaluations' held-out 1000-1029).
+``seed + 1000 i + j`` (default seed 100000); a seed that would reach the evaluations' held-out
+seeds 1000-1999 is refused.
 """
 import argparse
 import json
@@ -23,7 +24,8 @@ import time
 
 import numpy as np
 
-DEFAULT_SEED = 100_000          # away from the evaluations' held-out seeds 1000-1029
+DEFAULT_SEED = 100_000          # away from the evaluations' held-out seeds
+EVAL_SEEDS = (1000, 2000)       # the evaluations' seeds (agents.evaluate, the benchmarks): refused
 
 
 def collect(env, teacher, student, seeds, beta, rng):
@@ -91,6 +93,12 @@ def main(argv=None):
     args = p.parse_args(argv)
     if args.iterations < 1 or args.episodes < 1 or args.epochs < 1:
         raise SystemExit("--iterations, --episodes and --epochs must be >= 1")
+    train_seeds = {args.seed + 1000 * i + j for i in range(args.iterations) for j in range(args.episodes)}
+    held_out = sorted(train_seeds & set(range(EVAL_SEEDS[0], EVAL_SEEDS[1])))
+    if held_out:
+        raise SystemExit(f"--seed {args.seed} would train on the evaluations' held-out seeds "
+                         f"{held_out[:5]}... ({EVAL_SEEDS[0]}-{EVAL_SEEDS[1] - 1}); use a seed "
+                         f"such as the default {DEFAULT_SEED}")
     import gymnasium as gym
     import torch
     from stable_baselines3 import PPO

@@ -19,12 +19,12 @@ variables are the H velocities; its constraints the actuator's limits (|U_i| <= 
 |U_i - U_(i-1)| <= max_accel dt, |X| <= max_stroke at every sub-step end). Clarabel solves it
 in a few milliseconds to ~30 ms (H = 200).
 
-The state estimate ("observer", from the observation only): the first ``observed_modes``
-modes' amplitudes are the least-squares fit of the bins' elevations (less the mean rise the
-wall's displacement makes), and their rates follow from two successive fits through the model's
-exact propagator over the interval between them (with the wall's known ramp), so a mode is
-estimated without the half-interval lag of a finite difference. The higher modes are taken as
-zero. At reset (one snapshot, a flat surface) the rates are unknown and the first command is 0.
+The state estimate ("observer", from the observation only): a steady-state Kalman filter on
+all the model's modes -- predicted with the model from the last estimate and the wall's
+measured motion over the interval, corrected by the bins' elevations less the mean rise the
+wall's displacement makes. It starts from the still tank (a disturbance that starts flat is
+found within the first intervals). A least-squares fit of the first modes with rates from two
+successive fits was tried first and dropped: in SPH its rates were too noisy (docs/physics.md).
 """
 import math
 
@@ -40,13 +40,20 @@ class ModelPredictive:
     ``state``: "observer" (default; the state estimated from the observation's elevations and
     the wall's position and velocity: what any policy sees) or "model" (the linear backend's
     exact modal state: privileged, for checking the controller against the bound).
-    ``horizon``: intervals looked ahead (default None: to the end of the episode, the bound's
-    own horizon).
-    ``observed_modes``: the modes the observer fits (1 ... n_bins // 2; default 12).
+    ``horizon``: intervals looked ahead (default 100, 5 s at 50 ms; at most the rest of the
+    episode; None: always to the end of the episode, the bound's own horizon -- slower).
     ``model_zeta``: the damping ratio of the model's modes (default 0, the backend's potential
     flow; SPH's fast preset damps mode 1 with ~0.008).
     ``linear_modes``: the model's modes (default 32, the linear backend's).
+    ``surface_noise`` (m, default 5e-4: the SPH surface's noise floor per bin at d/10) and
+    ``process_noise`` ((m, m/s) per interval on each mode's amplitude and rate, default
+    (1e-4, 2e-3): the model's error against SPH): the filter's noise levels.
+    ``smoothing`` (J/m per (m/s)^2, default 10): weight of sum (U_i - U_(i-1))^2 in the plan's
+    cost, whose energy is in J/m with E_0 = 1 J/m. Without it the plans are bang-bang and in
+    SPH the loop chases the fluid's answer to the jerks (docs/physics.md).
+    The defaults were chosen on seeds 0-2 of StrokeLimitedAbsorb-v0 in SPH at d/10.
 
+    ``estimate(obs)`` advances the filter by one interval: the policy calls it once a step.
     Called as ``policy(obs, info) -> action`` after ``policy.reset(obs, info)``. ``last_solve``
     holds the last QP's status and seconds."""
 
@@ -132,6 +139,9 @@ class ModelPredictive:
         self.XP = np.einsum("jk,ikl->ijl", Xt, P[:H])       # (H, m, ns): Xt_j P_(i-1)
         self.XM = np.einsum("jk,lk->lj", Xt, self.M)        # (H, m): Xt_j M_l
         self.tank, self.lever = tank, sim.lever
+        # the stroke as the actuator applies it, at the still-water level (a flap's limit is an
+        # angle, atan(max_stroke / d): a little under max_stroke there)
+        self.xmax = sim.wall.max_offset() * sim.lever
         self.volume_per_stroke = tank.volume_per_stroke
         self._kalman_gain(tw)
         self._operators()
@@ -170,7 +180,7 @@ class ModelPredictive:
         q = 2.0 * (TH.T @ fr)
         q[0] -= 2.0 * self.smoothing * s0[self.iU]       # (U_1 - U_0)^2
         Pm = sp.csc_matrix(np.triu(self._hessian(H)))
-        vmax, amax, xmax = e.max_speed, e.max_accel, e.max_stroke
+        vmax, amax, xmax = e.max_speed, e.max_accel, self.xmax
         m = self.m
         I = np.eye(H)
         D = I - np.eye(H, k=-1)
@@ -239,7 +249,7 @@ class ModelPredictive:
 
     # ----------------------------------------------------------------- policy API
     def reset(self, obs=None, info=None):
-        self._prev = self._s = None
+        self._s = None
 
     def __call__(self, obs, info):
         e = self.env

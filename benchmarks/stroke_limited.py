@@ -7,6 +7,7 @@ then the table of returns and normalised scores against the optimal-control boun
     python benchmarks/stroke_limited.py table [--episodes 30] [--seed 1000] [--backend linear sph]
         [--d-over-dx 10] [--model runs/.../best_model.zip ...] [--out benchmarks/results]
         [--policies NAME ...] [--bounds-from benchmarks/results/stroke_limited_linear.csv]
+        [--env-kwargs '{"paddle": "flap"}']
 
 ``tune``: a grid over the absorber U = -gain_factor sqrt(g/d) eta_wall - X / drift_time
 (``agents.baselines.Awas`` toward still water; drift_time 0 = no re-centring) on the linear
@@ -23,6 +24,7 @@ Writes stroke_limited_<backend>_<d>.csv and appends to stroke_limited.md.
 """
 import argparse
 import csv
+import json
 import math
 import os
 import time
@@ -48,11 +50,14 @@ def seeds_arg(s):
     return [int(v) for v in s.split(",")]
 
 
+ENV_KWARGS = {}      # the table's --env-kwargs (e.g. '{"paddle": "flap"}'), for every env it makes
+
+
 def make(backend, d_over_dx=None):
     import gymnasium as gym
 
     import sph_gym  # noqa: F401
-    kw = {"backend": backend}
+    kw = dict(ENV_KWARGS, backend=backend)
     if backend == "sph" and d_over_dx:
         kw["dx"] = 0.3 / d_over_dx
     return gym.make(ENV_ID, **kw)
@@ -93,12 +98,21 @@ def table(args):
     from agents.mpc import ModelPredictive
     from sph_gym.bound import optimal_control_bound
     seeds = list(range(args.seed, args.seed + args.episodes))
+    ENV_KWARGS.update(json.loads(args.env_kwargs))
     lin = make("linear")
     bounds, best_commands = {}, {}
     want_best = not args.policies or "best commands" in args.policies
     t0 = time.perf_counter()
     if args.bounds_from:
         # the bounds of an earlier table's CSV (the same seeds): a bound is ~8 s to solve
+        meta_path = os.path.splitext(args.bounds_from)[0] + ".json"
+        if not os.path.exists(meta_path):
+            raise SystemExit(f"{meta_path} (the env kwargs the bounds were made with) is missing")
+        with open(meta_path) as f:
+            made_with = json.load(f)["env_kwargs"]
+        if made_with != ENV_KWARGS:
+            raise SystemExit(f"{args.bounds_from} holds bounds for env kwargs {made_with}, "
+                             f"not {ENV_KWARGS}")
         with open(args.bounds_from) as f:
             known = {int(r["seed"]): float(r["bound"]) for r in csv.DictReader(f)}
         missing = [s for s in seeds if s not in known]
@@ -113,8 +127,11 @@ def table(args):
             # the best command sequence (what the env's actuator can play open loop)
             best_commands[s] = optimal_control_bound(lin, seed=s, knots="interval")
     t_bound = (time.perf_counter() - t0) / len(seeds)
-    print(f"bounds: {t_bound:.1f} s each; max E/E0 on the optima "
-          f"{max(b.max_energy_ratio for b in bounds.values()):.2f} (the clip at 4 inactive)")
+    if args.bounds_from:
+        print(f"bounds from {args.bounds_from}")
+    else:
+        print(f"bounds: {t_bound:.1f} s each; max E/E0 on the optima "
+              f"{max(b.max_energy_ratio for b in bounds.values()):.2f} (the clip at 4 inactive)")
     os.makedirs(args.out, exist_ok=True)
     md = [f"\n## {time.strftime('%Y-%m-%d %H:%M')}: seeds {seeds[0]}-{seeds[-1]}\n"]
     for backend in args.backend:
@@ -155,6 +172,8 @@ def table(args):
                 sm, sh = ci((r - Rt) / (Rb - Rt))
                 md.append(f"| {name} | {m:.2f} ± {h:.2f} | {sm:.3f} ± {sh:.3f} |")
             tag = backend if dd is None else f"sph_{dd}"
+            with open(os.path.join(args.out, f"stroke_limited_{tag}.json"), "w") as f:
+                json.dump({"env_kwargs": ENV_KWARGS, "seeds": seeds}, f)
             with open(os.path.join(args.out, f"stroke_limited_{tag}.csv"), "w", newline="") as f:
                 w = csv.writer(f)
                 w.writerow(["seed", "bound"] + list(R))
@@ -245,6 +264,8 @@ def main(argv=None):
     b.add_argument("--d-over-dx", type=int, nargs="+", default=[10])
     b.add_argument("--model", nargs="*", default=[])
     b.add_argument("--out", default=os.path.join(HERE, "results"))
+    b.add_argument("--env-kwargs", default="{}",
+                   help='JSON kwargs for every env of the table, e.g. \'{"paddle": "flap"}\'')
     b.add_argument("--bounds-from", default=None,
                    help="take the bounds from an earlier table's CSV (same seeds) instead of solving")
     b.add_argument("--policies", nargs="*", default=None,

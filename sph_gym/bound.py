@@ -115,7 +115,9 @@ def optimal_control_bound(env, seed=None, options=None, knots="substep"):
     A, Bu, Xs = tank.interval_map(h, m)
     C = reward_operator(tw)
     s0 = tank.state_vector()
-    vmax, amax, xmax = tw.max_speed, tw.max_accel, tw.max_stroke
+    # the stroke as the actuator applies it at the still-water level (a flap's limit is the
+    # angle atan(max_stroke / d), a little under max_stroke there)
+    vmax, amax, xmax = tw.max_speed, tw.max_accel, sim.wall.max_offset() * sim.lever
     # the actuator's limits (SWL units), as the Commanded wall applies them (flap: via lever)
     nx, nu = K * ns, K * m
     nz = nx + nu

@@ -13,16 +13,19 @@ from sph_gym.bound import optimal_control_bound
 ENV = "sph_gym/StrokeLimitedAbsorb-v0"
 
 
-def test_mpc_with_the_exact_state_is_the_bounds_optimum():
+@pytest.mark.parametrize("paddle,tol", [("piston", 1e-8), ("flap", 2e-5)])
+def test_mpc_with_the_exact_state_is_the_bounds_optimum(paddle, tol):
     """Bellman's principle: re-solving from the exact state over the rest of the episode at
     every step gives the best command sequence (the bound with knots="interval"), to the
     solvers' tolerance. Checks the condensed QP (free response, Markov parameters, the speed,
-    acceleration and stroke rows) against the bound's sparse formulation."""
-    env = gym.make(ENV, backend="linear", episode_seconds=3.0)
+    acceleration and stroke rows) against the bound's sparse formulation. (Measured 1e-10 for
+    the piston; 8e-6 for the flap, whose wall brakes once near its stroke end on the
+    actuator's v^2 <= 2 a R, a little inside the QP's limits.)"""
+    env = gym.make(ENV, backend="linear", episode_seconds=3.0, paddle=paddle)
     best = optimal_control_bound(env, seed=3, knots="interval").value
     pol = ModelPredictive(env, state="model", horizon=None, smoothing=0.0)
     R = rollout(env, pol, seed=3)[0]
-    assert R == pytest.approx(best, rel=1e-5)
+    assert R == pytest.approx(best, rel=tol)
     tuned = rollout(env, TunedAbsorber(env), seed=3)[0]
     assert best > tuned + 0.5          # a bound with room above the baseline (measured +1.9)
 
