@@ -1,5 +1,6 @@
 """The stroke-limited absorber (sph_gym/StrokeLimitedAbsorb-v0): tune its classic baseline,
-then the table of returns and normalised scores against the optimal-control bound.
+then the table of returns and normalised scores against the optimal-control bound (``table``
+also serves any WaveAbsorb-type env: ``--env sph_gym/WaveAbsorb-v1 --baseline linear_absorber``).
 
     python benchmarks/stroke_limited.py tune  [--seeds 0-19]
     python benchmarks/stroke_limited.py speed [--threads 1]
@@ -50,6 +51,7 @@ def seeds_arg(s):
     return [int(v) for v in s.split(",")]
 
 
+TABLE = {"env": ENV_ID, "baseline": "tuned_absorber"}   # the table's --env and --baseline
 ENV_KWARGS = {}      # the table's --env-kwargs (e.g. '{"paddle": "flap"}'), for every env it makes
 
 
@@ -60,7 +62,7 @@ def make(backend, d_over_dx=None):
     kw = dict(ENV_KWARGS, backend=backend)
     if backend == "sph" and d_over_dx:
         kw["dx"] = 0.3 / d_over_dx
-    return gym.make(ENV_ID, **kw)
+    return gym.make(TABLE["env"], **kw)
 
 
 def tune(args):
@@ -88,17 +90,19 @@ def load_model(path, env):
     """(policy, the env it acts on): a trained model wrapped as in training."""
     from agents.evaluate import load_agent, wrap_for
     agent, cfg, _ = load_agent(path)
-    if cfg["env"] != ENV_ID:
-        raise SystemExit(f"{path} was trained on {cfg['env']}, not {ENV_ID}")
+    if cfg["env"] != TABLE["env"]:
+        raise SystemExit(f"{path} was trained on {cfg['env']}, not {TABLE['env']}")
     return agent, wrap_for(cfg, env)
 
 
 def table(args):
-    from agents.baselines import LinearAbsorber, PlayedMotion, TunedAbsorber, Zero, rollout
+    from agents.baselines import LinearAbsorber, PlayedMotion, Zero, make_baseline, rollout
     from agents.mpc import ModelPredictive
     from sph_gym.bound import optimal_control_bound
     seeds = list(range(args.seed, args.seed + args.episodes))
     ENV_KWARGS.update(json.loads(args.env_kwargs))
+    TABLE.update(env=args.env, baseline=args.baseline)
+    base = args.baseline
     lin = make("linear")
     bounds, best_commands = {}, {}
     want_best = not args.policies or "best commands" in args.policies
@@ -109,10 +113,11 @@ def table(args):
         if not os.path.exists(meta_path):
             raise SystemExit(f"{meta_path} (the env kwargs the bounds were made with) is missing")
         with open(meta_path) as f:
-            made_with = json.load(f)["env_kwargs"]
-        if made_with != ENV_KWARGS:
-            raise SystemExit(f"{args.bounds_from} holds bounds for env kwargs {made_with}, "
-                             f"not {ENV_KWARGS}")
+            meta = json.load(f)
+        made_with = (meta.get("env", ENV_ID), meta["env_kwargs"])
+        if made_with != (TABLE["env"], ENV_KWARGS):
+            raise SystemExit(f"{args.bounds_from} holds bounds for {made_with}, "
+                             f"not {(TABLE['env'], ENV_KWARGS)}")
         with open(args.bounds_from) as f:
             known = {int(r["seed"]): float(r["bound"]) for r in csv.DictReader(f)}
         missing = [s for s in seeds if s not in known]
@@ -138,7 +143,7 @@ def table(args):
         for dd in (args.d_over_dx if backend == "sph" else [None]):
             env = make(backend, dd)
             pols = {"best commands": None, "mpc": None,
-                    "tuned_absorber": TunedAbsorber(env),
+                    "tuned_absorber": None,
                     "linear_absorber": LinearAbsorber(env), "zero": Zero(env)}
             envs = {}
             for mp in args.model:
@@ -146,7 +151,17 @@ def table(args):
                 pols[name], envs[name] = load_model(mp, make(backend, dd))
             if args.policies:
                 pols = {k: v for k, v in pols.items() if k in args.policies or k in envs
-                        or (k == "tuned_absorber")}
+                        or k == base}
+            for k in [k for k, v in pols.items() if v is None and k not in ("best commands", "mpc")]:
+                try:
+                    pols[k] = make_baseline(k, env)
+                except ValueError as err:        # no tuned settings for this env
+                    if k == base:
+                        raise SystemExit(str(err))
+                    print(f"({k} left out: {err})")
+                    del pols[k]
+            if base not in pols:
+                pols[base] = make_baseline(base, env)
             if "mpc" in pols:
                 pols["mpc"] = ModelPredictive(env)
             R = {name: [] for name in pols}
@@ -159,10 +174,10 @@ def table(args):
                     R[name].append(rollout(envs.get(name, env), pol, seed=s)[0])
             wall = time.perf_counter() - t0
             Rb = np.array([bounds[s].value for s in seeds])
-            Rt = np.array(R["tuned_absorber"])
+            Rt = np.array(R[base])
             label = backend if dd is None else f"sph d/{dd}"
             md.append(f"\n### {label} ({wall:.0f} s)\n")
-            md.append("| policy | return (mean ± 95 %) | s vs tuned absorber (mean ± 95 %) |")
+            md.append(f"| policy | return (mean ± 95 %) | s vs {base} (mean ± 95 %) |")
             md.append("|---|---|---|")
             m, h = ci(Rb)
             md.append(f"| bound (linear model) | {m:.2f} ± {h:.2f} | 1 |")
@@ -173,7 +188,7 @@ def table(args):
                 md.append(f"| {name} | {m:.2f} ± {h:.2f} | {sm:.3f} ± {sh:.3f} |")
             tag = backend if dd is None else f"sph_{dd}"
             with open(os.path.join(args.out, f"stroke_limited_{tag}.json"), "w") as f:
-                json.dump({"env_kwargs": ENV_KWARGS, "seeds": seeds}, f)
+                json.dump({"env": TABLE["env"], "env_kwargs": ENV_KWARGS, "seeds": seeds}, f)
             with open(os.path.join(args.out, f"stroke_limited_{tag}.csv"), "w", newline="") as f:
                 w = csv.writer(f)
                 w.writerow(["seed", "bound"] + list(R))
@@ -264,6 +279,9 @@ def main(argv=None):
     b.add_argument("--d-over-dx", type=int, nargs="+", default=[10])
     b.add_argument("--model", nargs="*", default=[])
     b.add_argument("--out", default=os.path.join(HERE, "results"))
+    b.add_argument("--env", default=ENV_ID, help="a WaveAbsorb-type env id (the bound needs one)")
+    b.add_argument("--baseline", default="tuned_absorber",
+                   help="the baseline s is measured from (a name in agents.baselines.BASELINES)")
     b.add_argument("--env-kwargs", default="{}",
                    help='JSON kwargs for every env of the table, e.g. \'{"paddle": "flap"}\'')
     b.add_argument("--bounds-from", default=None,
