@@ -26,7 +26,6 @@ wall's displacement makes. It starts from the still tank (a disturbance that sta
 found within the first intervals). A least-squares fit of the first modes with rates from two
 successive fits was tried first and dropped: in SPH its rates were too noisy (docs/physics.md).
 """
-import math
 
 import numpy as np
 
@@ -87,18 +86,15 @@ class ModelPredictive:
         if not (isinstance(linear_modes, int) and 1 <= linear_modes <= 512):
             raise ValueError(f"linear_modes must be an int in [1, 512], "
                              f"got {linear_modes!r}")
-        kw = dict(e.init_kwargs)
         if state == "model":
             twin = e
             if float(e.tank.zeta.max()) != float(model_zeta) and model_zeta != 0.0:
                 raise ValueError("state='model' uses the backend's own model: leave model_zeta")
         else:
-            for k in ("threads", "cache_dir", "render_mode", "settle_seconds"):
-                kw.pop(k, None)
-            kw.update(backend="linear", linear_modes=linear_modes, linear_zeta=float(model_zeta))
-            if kw.get("reward") == "modal_energy":
-                kw["reward"] = "surface_waves"
-            twin = type(e)(**kw)
+            over = dict(linear_modes=linear_modes, linear_zeta=float(model_zeta))
+            if e.init_kwargs.get("reward") == "modal_energy":
+                over["reward"] = "surface_waves"
+            twin = linear_twin(e, **over)
         self.state_source, self.horizon_cap = state, horizon
         self.K = K
         self._twin = twin
@@ -138,7 +134,6 @@ class ModelPredictive:
         # stroke rows: X_(i,j) = Xt_j s_(i-1) + xb_j U_i, s_(i-1) = P_(i-1) s0 + sum M U
         self.XP = np.einsum("jk,ikl->ijl", Xt, P[:H])       # (H, m, ns): Xt_j P_(i-1)
         self.XM = np.einsum("jk,lk->lj", Xt, self.M)        # (H, m): Xt_j M_l
-        self.tank, self.lever = tank, sim.lever
         # the stroke as the actuator applies it, at the still-water level (a flap's limit is an
         # angle, atan(max_stroke / d): a little under max_stroke there)
         self.xmax = sim.wall.max_offset() * sim.lever
@@ -161,7 +156,7 @@ class ModelPredictive:
         for i in range(H):                                   # row block i+1, columns l <= i+1
             T[i, :, :i + 1] = Y[i::-1].T
         self.T, self.CP = T, CP
-        self._hess = {}
+        self._hess, self._rows = {}, {}
 
     def _hessian(self, H):
         if H not in self._hess:
@@ -170,38 +165,43 @@ class ModelPredictive:
             self._hess[H] = 2.0 * (TH.T @ TH + self.smoothing * (D.T @ D))
         return self._hess[H]
 
+    def _matrices(self, H):
+        """(P upper triangle, G) of the horizon-H QP as sparse matrices: they depend on H only
+        (the state enters the linear term and the constraints' right-hand side)."""
+        if H not in self._rows:
+            import scipy.sparse as sp
+            I = np.eye(H)
+            D = I - np.eye(H, k=-1)
+            # X rows (H m, H): sum over l = 1..i of Xt_j A~^(i-l) b U_l, plus xb_j U_(i+1)
+            GX = np.zeros((H, self.m, H))
+            for i in range(H):
+                GX[i, :, i] = self.xb
+                if i:
+                    GX[i, :, :i] = self.XM[i - 1::-1].T
+            GX = GX.reshape(-1, H)
+            G = np.vstack([I, -I, D, -D, GX, -GX])
+            self._rows[H] = (sp.csc_matrix(np.triu(self._hessian(H))), sp.csc_matrix(G))
+        return self._rows[H]
+
     def solve(self, s0, H):
         """The optimal velocities U_1 ... U_H (m/s at the still-water level) from state s0."""
         import clarabel
-        import scipy.sparse as sp
         e = self.env
         TH = self.T[:H, :, :H].reshape(-1, H)
         fr = (self.CP[:H] @ s0).reshape(-1)
         q = 2.0 * (TH.T @ fr)
         q[0] -= 2.0 * self.smoothing * s0[self.iU]       # (U_1 - U_0)^2
-        Pm = sp.csc_matrix(np.triu(self._hessian(H)))
+        Pm, G = self._matrices(H)
         vmax, amax, xmax = e.max_speed, e.max_accel, self.xmax
-        m = self.m
-        I = np.eye(H)
-        D = I - np.eye(H, k=-1)
         du0 = np.zeros(H)
         du0[0] = s0[self.iU]
-        # X rows: (H m, H)
-        GX = np.zeros((H, m, H))
-        for i in range(H):
-            GX[i, :, i] = self.xb
-            if i:
-                # sum over l = 1..i of Xt_j A~^(i-l) b U_l  (s_i's dependence, i = row - 1)
-                GX[i, :, :i] = self.XM[i - 1::-1].T
-        GX = GX.reshape(-1, H)
         xc = (self.XP[:H] @ s0).reshape(-1)
-        G = np.vstack([I, -I, D, -D, GX, -GX])
         g = np.concatenate([np.full(H, vmax), np.full(H, vmax), amax * self.dt + du0,
                             amax * self.dt - du0, xmax - xc, xmax + xc])
         settings = clarabel.DefaultSettings()
         settings.verbose = False
-        solver = clarabel.DefaultSolver(Pm, q, sp.csc_matrix(G), g,
-                                        [clarabel.NonnegativeConeT(G.shape[0])], settings)
+        solver = clarabel.DefaultSolver(Pm, q, G, g, [clarabel.NonnegativeConeT(G.shape[0])],
+                                        settings)
         sol = solver.solve()
         self.last_solve = (str(sol.status), float(sol.solve_time))
         if "Solved" not in str(sol.status):

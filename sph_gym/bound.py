@@ -34,15 +34,17 @@ def _require_clarabel():
     return clarabel
 
 
-def linear_twin(env):
-    """The same WaveAbsorb configuration on the linear backend (``env`` itself if it is one)."""
+def linear_twin(env, **overrides):
+    """The same WaveAbsorb configuration on the linear backend (``env`` itself if it is one and
+    ``overrides``, keyword arguments of the env such as ``linear_modes``, change nothing)."""
     e = env.unwrapped
-    if getattr(e, "backend", None) == "linear":
-        return e
     kwargs = dict(e.init_kwargs)
+    if getattr(e, "backend", None) == "linear" and all(
+            kwargs.get(k, e.config.get(k)) == v for k, v in overrides.items()):
+        return e
     for k in ("threads", "cache_dir", "render_mode", "settle_seconds"):
         kwargs.pop(k, None)
-    kwargs["backend"] = "linear"
+    kwargs.update(overrides, backend="linear")
     return type(e)(**kwargs)
 
 
