@@ -32,6 +32,23 @@ def pressure(eos, rho, rho0, c0, gamma):
 
 
 @njit(cache=True, inline="always")
+def hydrostatic_density_gradient(eos, rho, rho0, c0, gamma, g):
+    """|d rho / d z| of fluid at rest at density rho: rho g / c(rho)^2 (kg/m^4), with the
+    local sound speed c^2 = dp/drho (Tait: c0^2 (rho/rho0)^(gamma - 1); linear: c0^2). At
+    the 4 % compression of a tank's floor with c0 = 5 sqrt(g d) the Tait value is ~20 %
+    below the linear rho0 g / c0^2."""
+    if eos == TAIT:
+        r = rho / rho0
+        if gamma == 7.0:
+            r2 = r * r
+            rg = r2 * r2 * r2
+        else:
+            rg = r ** (gamma - 1.0)
+        return rho * g / (c0 * c0 * rg)
+    return rho * g / (c0 * c0)
+
+
+@njit(cache=True, inline="always")
 def floored_pressure(eos, rho, rho0, c0, gamma, p_min):
     """pressure(rho) with the tension floor ``p_min`` (``tension_floor``); with p_min < 0 a
     particle more than ``SPRAY_DEFICIT`` below rho0 has detached and carries no tension at

@@ -104,7 +104,7 @@ class Simulation:
         self.scene = scene
         ph = scene.physics
         dim = self.dim = scene.dim
-        x, v, p_hyd = lattice_particles(scene, scene.scheme.lattice_compression(scene))
+        x, v, p_hyd = lattice_particles(scene, scene.scheme.lattice_density(scene))
         n = self.n = len(x)
         if n == 0:
             raise ValueError("the scene's fluid blocks produce no particles (dx too large?)")

@@ -11,15 +11,19 @@ import sph_gym  # noqa: F401
 from agents.baselines import Awas, BieselSine, LinearAbsorber, Zero, make_baseline, rollout
 
 
-def test_awas_absorbs_incident_waves_better_than_the_linear_absorber():
-    """Regular incident waves (T 1.2 s): the gain tuned to the period beats the shallow-water
-    gain (measured -86.3 against -91.1; doing nothing -211)."""
+def test_awas_and_the_linear_absorber_both_absorb_incident_waves():
+    """Regular incident waves (T 1.2 s, deterministic: every seed is the same episode): AWAS
+    (the gain tuned to the period) and the linear absorber (the shallow-water gain) each
+    remove more than half of what doing nothing leaves, and they agree within 10 %: -94.1 and
+    -91.2 (zero -211) at d/10. An earlier claim, that the tuned gain beats the shallow-water
+    one (-86.3 against -90.9 at d/10), did not survive d/20 (-76.7 against -73.8 with that
+    solver, -75.7 against -72.1 now) nor the hydrostatic fix at d/10."""
     env = gym.make("sph_gym/WaveAbsorb-v0", disturbance="paddle")
     R_awas, *_ = rollout(env, Awas(env), seed=0)
     R_lin, *_ = rollout(env, LinearAbsorber(env), seed=0)
     R_0, *_ = rollout(env, Zero(), seed=0)
-    assert R_awas > R_lin
-    assert R_awas > 0.5 * R_0
+    assert R_awas > 0.5 * R_0 and R_lin > 0.5 * R_0, (R_awas, R_lin, R_0)
+    assert abs(R_awas - R_lin) < 0.1 * abs(R_lin), (R_awas, R_lin)
 
 
 def test_irregular_incident_sea_redraws_its_phases_per_episode():

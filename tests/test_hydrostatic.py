@@ -59,3 +59,52 @@ def test_hydrostatic_3d_short():
     m = st.x[:, -1] < 0.7 * d
     slope, p_floor = np.polyfit(st.x[m, -1], st.p[m], 1)
     assert p_floor == pytest.approx(RHO0 * G * d, rel=0.05)
+
+
+@pytest.mark.parametrize("eos", ["tait", "linear"])
+def test_local_hydrostatic_gradient_matches_the_equation_of_state(eos):
+    """The delta-SPH term's hydrostatic correction uses the local gradient |drho/dz| =
+    rho g / c(rho)^2 of fluid at rest (docs/physics.md, "The WCSPH scheme"): it must equal a
+    finite difference of the equation of state's own hydrostatic profile rho(p(z)) to 1e-6,
+    also at the 4 % compression of the fast preset's floor, where the linearised rho0 g / c0^2
+    is ~20 % off for the Tait fluid (asserted, so the check can tell them apart)."""
+    from solver.eos import EOS, density_from_pressure, hydrostatic_density_gradient
+    c0 = 5.0 * math.sqrt(G * 0.3)
+    code = EOS[eos]
+    for depth in (0.0, 0.15, 0.3):
+        p = RHO0 * G * depth
+        rho = float(density_from_pressure(code, p, RHO0, c0, 7.0))
+        dp = 1e-3 * RHO0 * G                    # 1 mm of water
+        drho_dp = float(density_from_pressure(code, p + dp, RHO0, c0, 7.0)
+                        - density_from_pressure(code, p - dp, RHO0, c0, 7.0)) / (2 * dp)
+        exact = rho * G * drho_dp               # |drho/dz| = drho/dp * rho g
+        got = hydrostatic_density_gradient(code, rho, RHO0, c0, 7.0, G)
+        assert got == pytest.approx(exact, rel=1e-6)
+    linearised = RHO0 * G / c0 ** 2
+    if eos == "tait":
+        assert got < 0.85 * linearised, got / linearised
+    else:
+        assert got == pytest.approx(linearised * rho / RHO0, rel=1e-12)
+
+
+@pytest.mark.parametrize("eos", ["tait", "linear"])
+def test_initial_lattice_volumes_match_its_density(eos):
+    """The initial lattice is compressed to the scheme's own hydrostatic density
+    (solver.lattice): each row keeps its mass, so the bottom row's pressure is the weight of
+    the rows above it, rho0 g (d - dx/2), to round-off, and the spacing between rows equals
+    the volume m / rho of their particles (to 2e-5 relative: the trapezoid of the two rows'
+    densities against the exact integral) at the fast preset's c0 = 5 sqrt(g d)."""
+    d, dx = 0.3, 0.03
+    sc = scenes.hydrostatic_tank(dim=2, dx=dx, depth=d, length=0.3,
+                                 scheme={"c0_factor": 5.0, "eos": eos})
+    sim = Simulation(sc)
+    st = sim.state
+    col = np.abs(st.x[:, 0] - st.x[:, 0].min()) < 1e-9
+    z, rho, p = st.x[col, -1], st.rho[col], st.p[col]
+    o = np.argsort(z)
+    z, rho, p = z[o], rho[o], p[o]
+    assert p[0] == pytest.approx(RHO0 * G * (d - 0.5 * dx), rel=1e-12)
+    spacing = np.diff(z)
+    volume = 0.5 * (1.0 / rho[1:] + 1.0 / rho[:-1]) * RHO0 * dx   # per unit area of a row
+    assert np.allclose(spacing, volume, rtol=2e-5, atol=0), np.max(np.abs(spacing / volume - 1))
+    assert spacing[0] < 0.97 * dx                # compressed: the check sees the compression

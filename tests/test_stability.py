@@ -59,3 +59,22 @@ def test_float32_is_rejected_not_ignored():
     r = subprocess.run([sys.executable, "-m", "solver", "run", "hydrostatic_tank", "--set",
                         "dtype=float32"], capture_output=True, text=True, timeout=300)
     assert r.returncode != 0 and "dtype" in r.stderr
+
+
+def test_fast_preset_still_tank_stays_still_over_30_s():
+    """The WaveAbsorb tank (1.2 m x 0.3 m) at rest at the fast preset (d/10, c0 = 5 sqrt(g d))
+    for 30 s: the particles' rms speed stays below 20 mm/s (1.2 % of sqrt(g d)) at every 3-s
+    sample and the collision safety net never acts. With the delta term's linearised
+    hydrostatic correction and a linearised start lattice the tank gathered speed by itself:
+    rms 5 -> 99 mm/s, 454 collisions (benchmarks/still_tank_long.py); now 2-13 mm/s."""
+    import numpy as np
+
+    from solver import Simulation
+    sc = scenes.hydrostatic_tank(dim=2, dx=0.03, depth=0.3, length=1.2, scheme=FAST)
+    sim = Simulation(sc)
+    rms = []
+    for _ in range(10):
+        sim.advance(3.0)
+        rms.append(float(np.sqrt((sim.particles.v ** 2).sum(axis=1).mean())))
+    assert max(rms) < 0.02, rms
+    assert sim.collisions == 0, sim.collisions

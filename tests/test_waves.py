@@ -64,24 +64,26 @@ def test_biesel_fine(paddle, period):
 
 def test_fast_preset_keeps_wave_height():
     """Regular waves (kd 1.37, H = 0.1 d) down a long flume at the environments' fast preset
-    lose less than 4.5 % of their height per wavelength (2.95 % measured; the old preset,
-    alpha = 0.05 and delta = 0.1, lost 8.9 %), and the height three depths out is within 5 %
-    of Biesel (-2.0 %; old -7.3 %)."""
+    lose less than 3 % of their height per wavelength (2.08 % measured; 2.95 % before the
+    delta term's hydrostatic correction came from the local equation of state; the old
+    preset, alpha = 0.05 and delta = 0.1, lost 8.9 %), and the height three depths out is
+    within 8 % of Biesel: -6.1 % measured, against -5.1 % for the same scheme at d/20 (the
+    -2.0 % the linearised correction gave at d/10 did not hold at d/20: -5.9 %)."""
     from sph_gym.presets import PRESETS
     fast = PRESETS["fast"]
     r = validation.wave_decay(paddle="piston", period=1.0, depth=0.3,
                               dx=0.3 * fast["dx_over_depth"], scheme=fast["scheme"])
-    assert 0.0 < r["decay_per_wavelength"] < 0.045, r["decay_per_wavelength"]
-    assert abs(r["first_vs_biesel"]) < 0.05, r["first_vs_biesel"]
+    assert 0.0 < r["decay_per_wavelength"] < 0.03, r["decay_per_wavelength"]
+    assert abs(r["first_vs_biesel"]) < 0.08, r["first_vs_biesel"]
 
 
 @pytest.mark.parametrize("mode", [1, 2, 3])
 def test_fast_preset_sloshing_damping(mode):
     """Sloshing modes 1-3 of the WaveAbsorb-v0 tank at the fast preset: the period within 4 %
-    of the dispersion relation, and the numerical damping ratio below 0.012 (about 0.008
-    measured for each mode; the old preset damped mode 3 at 0.021). It is still ~15-35 times
-    the laminar boundary layers' (theory.sloshing_damping_ratio): the lower bound asserts the
-    measurement sees damping at all."""
+    of the dispersion relation, and the numerical damping ratio below 0.012 (0.0042 / 0.0048 /
+    0.0085 measured; 0.008 each before the delta term's local hydrostatic correction; the old
+    preset damped mode 3 at 0.021). It is still ~9-37 times the laminar boundary layers'
+    (theory.sloshing_damping_ratio): the lower bound asserts the measurement sees damping."""
     from sph_gym.presets import PRESETS
     fast = PRESETS["fast"]
     r = validation.sloshing_damping(mode=mode, dx=0.3 * fast["dx_over_depth"],

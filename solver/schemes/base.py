@@ -129,10 +129,11 @@ class SchemeSettings:
         check_range("cfl", self.cfl, 0, 0.5, lo_open=True)
         check_range("c_R", self.c_R, 0, 1)
 
-    def lattice_compression(self, scene):
-        """q (1/m) such that the initial lattice is compressed vertically as
-        rho0/rho ~ 1 - q (top - z); 0 for an incompressible scheme."""
-        return 0.0
+    def lattice_density(self, scene):
+        """The fluid's density at rest under pressure p (a vectorised function of p in Pa,
+        kg/m^3), to which the initial lattice is compressed (``solver.lattice``); None for an
+        incompressible scheme."""
+        return None
 
     def create(self, sim):
         """The ``TimeStep`` that runs this scheme for ``sim``."""

@@ -11,8 +11,12 @@ r_ij = x_i - x_j, v_ij = v_i - v_j, grad_i W_ij = -F(r) r_ij, h = H/2):
 * continuity   ``drho_i = sum_j m (v_i - v_j) . grad_i W_ij``  (Monaghan 1992, eq. 2.17), or
   density summation ``rho_i = sum_j m W_ij`` (+ the walls' missing kernel volume)
 * diffusion    ``drho_i += delta h c0 sum_j V_j 2 (rho_j - rho_i - rho^H_ji) F_ij``
-  (delta-SPH, Molteni & Colagrossi 2009, with the hydrostatic correction
-  ``rho^H_ji = rho0 g (z_i - z_j) / c0^2`` of Fourtakas et al. 2019)
+  (delta-SPH, Molteni & Colagrossi 2009, with the hydrostatic correction of Fourtakas et al.
+  2019 taken from the equation of state at the pair's own density,
+  ``rho^H_ji = (G_i + G_j) / 2 (z_i - z_j)``, ``G = rho g / c(rho)^2``, ``c^2 = dp/drho``:
+  with the linearised ``rho0 g / c0^2`` the Tait fluid at c0 = 5 sqrt(g d) is 4 % compressed
+  at the floor, where the true gradient is ~20 % smaller; the diffusion then drives the
+  density off its hydrostatic profile, and a still tank gathers speed by itself)
 * pressure     ``a_i = -sum_j m (p_i/rho_i^2 + p_j/rho_j^2) grad_i W_ij``, p from the Tait or
   linear equation of state (``solver.eos``) with a tension floor
 * art. visc.   ``Pi_ij = -alpha c0 h mu_ij / rhobar_ij``, ``mu_ij = h v_ij.r_ij / (r^2 + 0.01 h^2)``
@@ -46,7 +50,8 @@ import numpy as np
 from numba import njit, prange
 
 from ..checks import check_choice, check_range
-from ..eos import EOS, density_from_pressure, floored_pressure, tension_floor
+from ..eos import (EOS, density_from_pressure, floored_pressure, hydrostatic_density_gradient,
+                   tension_floor)
 from ..kernels import kernel_f, kernel_lap, kernel_w
 from ..neighbors import colour_slabs, slab_range
 from ..walls import VISC_EPS, collide_one, plane_terms
@@ -59,7 +64,7 @@ FASTMATH = {'nsz', 'arcp', 'contract', 'afn', 'reassoc'}
 WALL_ALPHA_MIN = 0.02   # the walls' artificial viscosity is at least this (damps wall chatter)
 
 # the arrays the passes read and write, in storage (cell) order
-Fluid = namedtuple("Fluid", "x v rho p a drho inv_rho pr2 wall_power")
+Fluid = namedtuple("Fluid", "x v rho p a drho inv_rho hyd pr2 wall_power")
 # the scheme's constants as the passes read them (SI units)
 Params = namedtuple("Params", "h mass rho0 g c0 gamma eos alpha nu delta wall_alpha p_min "
                               "c_R s_min riemann_eta riemann_floor")
@@ -138,8 +143,9 @@ class WCSPH(SchemeSettings):
         """c0 (m/s) for ``scene``."""
         return self.c0 if self.c0 is not None else self.c0_factor * scene.v_ref
 
-    def lattice_compression(self, scene):
-        return scene.physics.g / self.sound_speed(scene) ** 2
+    def lattice_density(self, scene):
+        eos, rho0, c0 = EOS[self.eos], scene.physics.rho0, self.sound_speed(scene)
+        return lambda p: density_from_pressure(eos, p, rho0, c0, self.gamma)
 
     def create(self, sim):
         return WCSPHStep(self, sim)
@@ -163,7 +169,8 @@ class WCSPHStep(TimeStep):
         p_min = 0.0 if self._summation else tension_floor(ph.rho0, self.c0)
         self.a = np.zeros((n, dim))
         self.drho = np.zeros(n)
-        self.inv_rho = np.zeros(n)      # scratch the fused passes fill (1/rho, p/rho^2)
+        self.inv_rho = np.zeros(n)      # scratch the fused passes fill (1/rho, p/rho^2, the
+        self.hyd = np.zeros(n)          # local hydrostatic density gradient)
         self.pr2 = np.zeros(n)
         self.wall_power = np.zeros(n)
         self.params = Params(sc.h, sim.mass, ph.rho0, ph.g, self.c0, settings.gamma, self._eos,
@@ -180,7 +187,7 @@ class WCSPHStep(TimeStep):
         sa = sim.scheme_arrays()
         # the arrays are updated in place (never reallocated), so the tuples are built once
         self._fluid = Fluid(sa.x, sa.v, sa.rho, sa.p, self.a, self.drho, self.inv_rho,
-                            self.pr2, self.wall_power)
+                            self.hyd, self.pr2, self.wall_power)
         self._x_ref = sa.x_ref
 
     def fluid(self):
@@ -232,6 +239,8 @@ def kick_drift(fl, x_ref, planes, prm, dt, dim, stats):
     rho = fl.rho
     inv_rho = fl.inv_rho
     drho = fl.drho
+    hyd = fl.hyd
+    eos, rho0, c0, gamma, g = prm.eos, prm.rho0, prm.c0, prm.gamma, prm.g
     s_min = prm.s_min
     c_r = prm.c_R
     mass = prm.mass
@@ -245,6 +254,7 @@ def kick_drift(fl, x_ref, planes, prm, dt, dim, stats):
             x[i, d] += dt * v[i, d]
         h, w = collide_one(x, v, i, planes, dim, s_min, c_r, mass)
         inv_rho[i] = 1.0 / rho[i]
+        hyd[i] = hydrostatic_density_gradient(eos, rho[i], rho0, c0, gamma, g)
         drho[i] = 0.0
         n_hit += h
         work += w
@@ -281,7 +291,7 @@ def continuity_pass(fl, nb, kern, walls, prm, dim):
     delta = prm.delta
     g = prm.g
     dcoef = delta * hs * c0 * 2.0 * m
-    hyd = rho0 * g / (c0 * c0)      # hydrostatic density gradient (kg/m^4)
+    hyd = fl.hyd                    # the local hydrostatic density gradient (kg/m^4)
     for colour in range(2):
         for k in prange(colour_slabs(slab, colour)):
             lo, hi = slab_range(slab, colour, k)
@@ -310,8 +320,10 @@ def continuity_pass(fl, nb, kern, walls, prm, dim):
                     dj = -cont
                     dr -= cont
                     if delta > 0.0:
+                        # the pair's density difference less the hydrostatic one between
+                        # their heights (trapezoid of the local gradients)
                         rz = r1 if dim == 2 else r2                  # z_i - z_j
-                        diff = rho[j] - rhoi - hyd * rz
+                        diff = rho[j] - rhoi - 0.5 * (hyd[i] + hyd[j]) * rz
                         dr += dcoef * diff * f * inv_rho[j]
                         dj -= dcoef * diff * f * inv_rho[i]
                     drho_out[j] += dj
