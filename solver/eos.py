@@ -35,7 +35,7 @@ def pressure(eos, rho, rho0, c0, gamma):
 def hydrostatic_density_gradient(eos, rho, rho0, c0, gamma, g):
     """|d rho / d z| of fluid at rest at density rho: rho g / c(rho)^2 (kg/m^4), with the
     local sound speed c^2 = dp/drho (Tait: c0^2 (rho/rho0)^(gamma - 1); linear: c0^2). At
-    the 4 % compression of a tank's floor with c0 = 5 sqrt(g d) the Tait value is ~20 %
+    the 3.6 % compression of a tank's floor with c0 = 5 sqrt(g d) the Tait value is 16 %
     below the linear rho0 g / c0^2."""
     if eos == TAIT:
         r = rho / rho0

@@ -11,13 +11,14 @@ def lattice_particles(scene, density=None):
     ``density`` (``SchemeSettings.lattice_density``): the scheme's density at pressure p
     (vectorised, kg/m^3), or None for an incompressible scheme. A weakly compressible fluid
     at rest is denser at depth, so the lattice is compressed vertically to match: each
-    lattice row keeps its mass, so the pressure at a particle is the weight of the rows
-    above it, ``p = rho0 g (h - z)`` in the *uncompressed* heights (exact, whatever the
-    equation of state), and its height becomes ``z' = int_0^z rho0 / rho(p(s)) ds``. Each
-    particle's volume m/rho then matches its spacing to round-off (with the Tait equation of
-    state a linearised compression leaves the floor's particles ~0.6 % too large at
-    c0 = 5 sqrt(g d), a start-up imbalance the fluid rings with; uncompressed, the SPH
-    gradient under-reads by rho0/rho and the settled floor pressure comes out ~2 % high)."""
+    lattice row keeps its mass, so the pressure at a particle is the weight of the block's
+    water above it, ``p = rho0 g (h - z)`` in the *uncompressed* heights (whatever the
+    equation of state; h is the block's top, which the last row's half-spacing may miss by
+    a fraction of dx), and its height becomes ``z' = int_0^z rho0 / rho(p(s)) ds``. Each
+    particle's volume m/rho then matches its spacing (to 1e-5; with the Tait equation of
+    state a linearised compression leaves the floor's particles 0.6 % too large at
+    c0 = 5 sqrt(g d), and a pressure from the compressed depth ~2 % low; uncompressed, the
+    SPH gradient under-reads by rho0/rho and the settled floor pressure comes out ~2 % high)."""
     dx, dim = scene.dx, scene.dim
     xs, ps, vs = [], [], []
     rho0, g = scene.physics.rho0, scene.physics.g

@@ -108,3 +108,27 @@ def test_initial_lattice_volumes_match_its_density(eos):
     volume = 0.5 * (1.0 / rho[1:] + 1.0 / rho[:-1]) * RHO0 * dx   # per unit area of a row
     assert np.allclose(spacing, volume, rtol=2e-5, atol=0), np.max(np.abs(spacing / volume - 1))
     assert spacing[0] < 0.97 * dx                # compressed: the check sees the compression
+
+
+def test_local_hydrostatic_gradient_follows_the_particles_through_a_reorder():
+    """The drift writes each particle's hydrostatic gradient before a neighbour-list rebuild
+    may reorder the particles by cell; the array must be reordered with them (a carried
+    array), or the continuity pass reads another particle's gradient for a step. Turning the
+    fluid upside down reorders every particle (so a misplaced gradient would be another
+    row's: 1.6 % apart per row at c0 = 5 sqrt(g d)); afterwards each stored gradient must
+    still be that of the particle's own density (to 2e-3: the density moved on by one step's
+    update since the drift computed it)."""
+    from solver.eos import EOS, hydrostatic_density_gradient
+    sc = scenes.hydrostatic_tank(dim=2, dx=0.03, depth=0.3, length=0.6,
+                                 scheme={"c0_factor": 5.0})
+    sim = Simulation(sc)
+    sim.step()
+    sa = sim.scheme_arrays()
+    pid_before = sim.particles.pid.copy()
+    sa.x[:, -1] = 0.3 - sa.x[:, -1]
+    sim.rebuild_neighbours()
+    assert not np.array_equal(sim.particles.pid, pid_before)      # the order did change
+    st = sim.scheme
+    want = [hydrostatic_density_gradient(EOS["tait"], float(r), RHO0, st.c0, 7.0, G)
+            for r in sim.particles.rho]
+    assert np.allclose(st.hyd, want, rtol=2e-3, atol=0), np.max(np.abs(st.hyd / want - 1))

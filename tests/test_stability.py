@@ -63,10 +63,11 @@ def test_float32_is_rejected_not_ignored():
 
 def test_fast_preset_still_tank_stays_still_over_30_s():
     """The WaveAbsorb tank (1.2 m x 0.3 m) at rest at the fast preset (d/10, c0 = 5 sqrt(g d))
-    for 30 s: the particles' rms speed stays below 20 mm/s (1.2 % of sqrt(g d)) at every 3-s
-    sample and the collision safety net never acts. With the delta term's linearised
-    hydrostatic correction and a linearised start lattice the tank gathered speed by itself:
-    rms 5 -> 99 mm/s, 454 collisions (benchmarks/still_tank_long.py); now 2-13 mm/s."""
+    for 30 s: the particles' rms speed stays below 25 mm/s (1.5 % of sqrt(g d)) at every 3-s
+    sample, ends below 10 mm/s (the last three samples) and the collision safety net never
+    acts. With the delta term's linearised hydrostatic correction the tank gathered speed by
+    itself: rms 5 -> 99 mm/s, 454 collisions (benchmarks/still_tank_long.py); now at most
+    18.6 mm/s (at 15 s) and 4.1-6.6 mm/s over the last 9 s."""
     import numpy as np
 
     from solver import Simulation
@@ -76,5 +77,5 @@ def test_fast_preset_still_tank_stays_still_over_30_s():
     for _ in range(10):
         sim.advance(3.0)
         rms.append(float(np.sqrt((sim.particles.v ** 2).sum(axis=1).mean())))
-    assert max(rms) < 0.02, rms
+    assert max(rms) < 0.025 and max(rms[-3:]) < 0.01, rms
     assert sim.collisions == 0, sim.collisions

@@ -64,10 +64,10 @@ def test_biesel_fine(paddle, period):
 
 def test_fast_preset_keeps_wave_height():
     """Regular waves (kd 1.37, H = 0.1 d) down a long flume at the environments' fast preset
-    lose less than 3 % of their height per wavelength (2.08 % measured; 2.95 % before the
+    lose less than 3 % of their height per wavelength (1.94 % measured; 2.95 % before the
     delta term's hydrostatic correction came from the local equation of state; the old
     preset, alpha = 0.05 and delta = 0.1, lost 8.9 %), and the height three depths out is
-    within 8 % of Biesel: -6.1 % measured, against -5.1 % for the same scheme at d/20 (the
+    within 8 % of Biesel: -6.5 % measured, against -5.7 % for the same scheme at d/20 (the
     -2.0 % the linearised correction gave at d/10 did not hold at d/20: -5.9 %)."""
     from sph_gym.presets import PRESETS
     fast = PRESETS["fast"]
@@ -80,9 +80,9 @@ def test_fast_preset_keeps_wave_height():
 @pytest.mark.parametrize("mode", [1, 2, 3])
 def test_fast_preset_sloshing_damping(mode):
     """Sloshing modes 1-3 of the WaveAbsorb-v0 tank at the fast preset: the period within 4 %
-    of the dispersion relation, and the numerical damping ratio below 0.012 (0.0042 / 0.0048 /
-    0.0085 measured; 0.008 each before the delta term's local hydrostatic correction; the old
-    preset damped mode 3 at 0.021). It is still ~9-37 times the laminar boundary layers'
+    of the dispersion relation, and the numerical damping ratio below 0.012 (0.0039 / 0.0055 /
+    0.0097 measured; 0.008 each before the delta term's local hydrostatic correction; the old
+    preset damped mode 3 at 0.021). It is still ~8-42 times the laminar boundary layers'
     (theory.sloshing_damping_ratio): the lower bound asserts the measurement sees damping."""
     from sph_gym.presets import PRESETS
     fast = PRESETS["fast"]

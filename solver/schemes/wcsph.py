@@ -14,8 +14,8 @@ r_ij = x_i - x_j, v_ij = v_i - v_j, grad_i W_ij = -F(r) r_ij, h = H/2):
   (delta-SPH, Molteni & Colagrossi 2009, with the hydrostatic correction of Fourtakas et al.
   2019 taken from the equation of state at the pair's own density,
   ``rho^H_ji = (G_i + G_j) / 2 (z_i - z_j)``, ``G = rho g / c(rho)^2``, ``c^2 = dp/drho``:
-  with the linearised ``rho0 g / c0^2`` the Tait fluid at c0 = 5 sqrt(g d) is 4 % compressed
-  at the floor, where the true gradient is ~20 % smaller; the diffusion then drives the
+  with the linearised ``rho0 g / c0^2`` the Tait fluid at c0 = 5 sqrt(g d) is 3.6 % compressed
+  at the floor, where the true gradient is 16 % smaller; the diffusion then drives the
   density off its hydrostatic profile, and a still tank gathers speed by itself)
 * pressure     ``a_i = -sum_j m (p_i/rho_i^2 + p_j/rho_j^2) grad_i W_ij``, p from the Tait or
   linear equation of state (``solver.eos``) with a tension floor
@@ -153,7 +153,8 @@ class WCSPH(SchemeSettings):
 
 class WCSPHStep(TimeStep):
     """The WCSPH time step of one simulation (see the module docstring)."""
-    carried = ("a", "drho", "inv_rho")
+    carried = ("a", "drho", "inv_rho", "hyd")   # (the drift writes inv_rho and hyd before
+                                                # a list rebuild reorders the particles)
     saved = ("drho", "a")
 
     def __init__(self, settings, sim):
