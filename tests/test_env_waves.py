@@ -48,11 +48,13 @@ def test_irregular_incident_sea_redraws_its_phases_per_episode():
 
 def test_awas_makes_the_wavemachine_target_like_the_biesel_sine():
     """On WaveMachine-v0 the AWAS's target is the Biesel sine; with the far absorbing zone
-    there is little to absorb, so the returns agree within 5 % (measured -44.4 vs -45.6)."""
+    there is little to absorb, so the returns agree within 8 %: seed 0 -44.5 vs -47.1 (AWAS
+    5.6 % higher; seeds 0-4: 1.5-5.6 % higher; -44.4 vs -45.6 before the delta term's
+    hydrostatic fix, which lowered the sine's return more than the AWAS's)."""
     env = gym.make("sph_gym/WaveMachine-v0")
     R_awas, *_ = rollout(env, Awas(env), seed=0)
     R_sine, *_ = rollout(env, BieselSine(env), seed=0)
-    assert R_awas == pytest.approx(R_sine, rel=0.05)
+    assert R_awas == pytest.approx(R_sine, rel=0.08)
     assert isinstance(make_baseline("awas", env), Awas)
 
 
