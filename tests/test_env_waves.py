@@ -14,10 +14,11 @@ from agents.baselines import Awas, BieselSine, LinearAbsorber, Zero, make_baseli
 def test_awas_and_the_linear_absorber_both_absorb_incident_waves():
     """Regular incident waves (T 1.2 s, deterministic: every seed is the same episode): AWAS
     (the gain tuned to the period) and the linear absorber (the shallow-water gain) each
-    remove more than half of what doing nothing leaves, and they agree within 10 %: -94.1 and
-    -91.2 (zero -211) at d/10. An earlier claim, that the tuned gain beats the shallow-water
-    one (-86.3 against -90.9 at d/10), did not survive d/20 (-76.7 against -73.8 with that
-    solver, -75.7 against -72.1 now) nor the hydrostatic fix at d/10."""
+    remove more than half of what doing nothing leaves, and they agree within 10 %: -95.1 and
+    -98.7 (zero -202.3) at d/10. Which one wins is within the discretisation's reach: the
+    claim that the tuned gain wins (-86.3 against -90.9 at d/10 before the delta term's
+    hydrostatic fix) did not survive d/20 (-76.7 against -73.8 with that solver, -75.7
+    against -72.1 with a first version of the fix), so it is not asserted."""
     env = gym.make("sph_gym/WaveAbsorb-v0", disturbance="paddle")
     R_awas, *_ = rollout(env, Awas(env), seed=0)
     R_lin, *_ = rollout(env, LinearAbsorber(env), seed=0)
