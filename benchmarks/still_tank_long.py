@@ -37,13 +37,20 @@ def cases():
         ("old fast preset (alpha 0.05, delta 0.1)", 10, dict(fast, alpha=0.05, delta=0.1)),
         ("fast, delta 0.1", 10, dict(fast, delta=0.1)),
         ("fast preset at d/20", 20, fast),
+        # controlled runs around the fast preset, one change each (docs/results.md, "Still
+        # water that stays still"; before the fix: git checkout 6a16d90 and run the same)
+        ("fast, linear equation of state", 10, dict(fast, eos="linear")),
+        ("fast, cfl 0.2", 10, dict(fast, cfl=0.2)),
+        ("fast, restitution 0", 10, dict(fast, c_R=0.0)),
+        ("fast, support 3.5 dx", 10, dict(fast, support=3.5)),
+        ("fast, Riemann dissipation", 10, dict(fast, dissipation="riemann")),
     ]
 
 
 def run(scheme, d_over_dx, duration, every, depth=0.3, length=1.2):
     import numpy as np
 
-    from solver import Simulation, scenes
+    from solver import Simulation, SimulationError, scenes
     sc = scenes.hydrostatic_tank(dim=2, dx=depth / d_over_dx, depth=depth, length=length,
                                  scheme=scheme)
     sim = Simulation(sc)
@@ -56,7 +63,7 @@ def run(scheme, d_over_dx, duration, every, depth=0.3, length=1.2):
             sim.advance(every)
             sp = np.sqrt((sim.particles.v ** 2).sum(axis=1))
             rows.append((sim.time, float(np.sqrt((sp ** 2).mean())), float(sp.max())))
-    except Exception as e:             # a diverging case is a result here, not a crash
+    except SimulationError as e:       # a diverging case is a result here, not a crash
         error = f"{type(e).__name__}: {e}"
     hts = sim.surface_heights(edges)
     mode1 = float(2.0 * np.mean((hts - hts.mean()) * cos1))
