@@ -51,6 +51,99 @@ def stroke_for_height(paddle, height, period, depth, g=G):
     return height / biesel_ratio(paddle, period, depth, g)
 
 
+def _evanescent_wavenumbers(period, depth, n, g=G):
+    """The first ``n`` roots mu of w^2 = -g mu tan(mu d), one in each ((j - 1/2) pi, j pi)/d:
+    the evanescent modes cos mu (z + d) e^(-mu x) of linear wavemaker theory."""
+    w2 = (2 * math.pi / period) ** 2
+    out = []
+    for j in range(1, n + 1):
+        lo, hi = (j - 0.5) * math.pi / depth, j * math.pi / depth
+        f = lambda m: w2 + g * m * math.tan(m * depth)
+        a, b = lo + 1e-12 / depth, hi - 1e-12 / depth      # f(a) < 0 < f(b)
+        for _ in range(200):
+            c = 0.5 * (a + b)
+            if f(c) < 0:
+                a = c
+            else:
+                b = c
+            if b - a < 1e-15 * hi:
+                break
+        out.append(0.5 * (a + b))
+    return out
+
+
+def wavemaker_near_field(paddle, period, depth, x, stroke=1.0, n_modes=60, g=G):
+    """First-harmonic wave height H(x) (m) of a wall moving with stroke ``stroke`` (m, peak to
+    peak at the still-water level) at distances ``x`` (m, an array) from its mean position:
+    the progressive mode plus ``n_modes`` evanescent ones (Dean & Dalrymple 1991, sec. 6.2;
+    docs/physics.md, "Wavemakers"). Far from the wall it is Biesel's H; within ~2 depths the
+    evanescent modes add to it (they make the height at the wall itself larger)."""
+    import numpy as np
+    for name, val in (("period", period), ("depth", depth), ("stroke", stroke)):
+        if not val > 0:
+            raise ValueError(f"{name} must be > 0, got {val!r}")
+    if not (isinstance(n_modes, int) and n_modes >= 1):
+        raise ValueError(f"n_modes must be an integer >= 1, got {n_modes!r}")
+    w = 2 * math.pi / period
+    k = wavenumber(period, depth, g)
+    f, _ = _paddle_shape(paddle, depth)
+    zq, wq = np.polynomial.legendre.leggauss(200)
+    z = 0.5 * depth * (zq - 1.0)
+    wq = 0.5 * depth * wq
+    x = np.asarray(x, dtype=float)
+    U = 0.5 * w * stroke                    # the wall's velocity amplitude at the SWL
+    # each mode phi_n = a_n F_n(z) e^{i kappa_n x}, u(0, z) = sum i kappa_n a_n F_n = U f(z)
+    modes = [(np.cosh(k * (z + depth)), math.cosh(k * depth), 1j * k)]
+    modes += [(np.cos(m * (z + depth)), math.cos(m * depth), -m)
+              for m in _evanescent_wavenumbers(period, depth, n_modes, g)]
+    eta = np.zeros(x.shape, dtype=complex)
+    for F, F0, ikappa in modes:
+        a = U * np.sum(wq * F * f(z)) / np.sum(wq * F * F) / ikappa
+        eta = eta + (w / g) * a * F0 * np.exp(ikappa * x)     # eta = (w/g) |phi(z = 0)|
+    return 2.0 * np.abs(eta)
+
+
+def compressible_biesel_ratio(paddle, period, depth, c, g=G):
+    """H/S of a wavemaker in a barotropic fluid of (constant) sound speed ``c`` (m/s) at rest
+    under gravity, the weakly compressible fluid of the solver: the velocity potential obeys
+    phi_tt = c^2 lap phi - g phi_z (docs/physics.md, "Wavemakers"), its progressive mode is
+    e^(beta z) [cosh m(z + d) - (beta / m) sinh m(z + d)] with beta = g / (2 c^2) and
+    k^2 = m^2 - beta^2 + w^2 / c^2, and the modes are orthogonal under the weight
+    e^(-2 beta z). Returns (H/S, k): for c -> infinity Biesel's H/S and the dispersion
+    relation's k."""
+    import numpy as np
+    if not c > 0:
+        raise ValueError(f"c must be > 0 m/s, got {c!r}")
+    w = 2 * math.pi / period
+    beta = g / (2 * c * c)
+
+    def F(zz, m):
+        s = zz + depth
+        return np.exp(beta * zz) * (np.cosh(m * s) - beta / m * np.sinh(m * s))
+
+    def surface(m):             # -w^2 F(0) + g F'(0), F'(0) = e^0 (m - beta^2 / m) sinh(m d)
+        return -w * w * F(0.0, m) + g * (m - beta * beta / m) * math.sinh(m * depth)
+
+    k0 = wavenumber(period, depth, g)
+    a, b = 0.5 * k0, 2.0 * k0                     # surface(a) < 0 < surface(b)
+    for _ in range(200):
+        mid = 0.5 * (a + b)
+        if surface(mid) < 0:
+            a = mid
+        else:
+            b = mid
+    m = 0.5 * (a + b)
+    k = math.sqrt(m * m - beta * beta + w * w / (c * c))
+    f, _ = _paddle_shape(paddle, depth)
+    zq, wq = np.polynomial.legendre.leggauss(200)
+    z = 0.5 * depth * (zq - 1.0)
+    wq = 0.5 * depth * wq * np.exp(-2 * beta * z)
+    U = 1.0
+    amp = U * np.sum(wq * F(z, m) * f(z)) / np.sum(wq * F(z, m) ** 2) / k
+    H = 2 * (w / g) * abs(amp * F(0.0, m))
+    return H / (2 * U / w), k
+
+
 def standing_wave_period(tank_length, depth, mode=1, g=G):
     return period_from_k(mode * math.pi / tank_length, depth, g)
 

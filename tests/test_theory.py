@@ -68,3 +68,99 @@ def test_sloshing_damping_against_boundary_layer_quadrature(mode):
     k = mode * math.pi / L
     gamma = diss / (2 * energy) + 2 * nu * k * k
     assert theory.sloshing_damping_ratio(mode, L, d, nu) == pytest.approx(gamma / w, rel=1e-3)
+
+
+def _fd_wavemaker(paddle, period, depth, c=None, length_depths=3.0, n_z=40):
+    """|eta(x)| (m) per metre of stroke from a finite-difference solution of the linear
+    wavemaker problem (second order, ghost nodes): c^2 lap phi - g phi_z + w^2 phi = 0 (c None:
+    lap phi = 0), u = U f(z) on the wall, phi_z = 0 on the floor, -w^2 phi + g phi_z = 0 at the
+    surface, phi_x = i k phi (the progressive mode alone) at x = length_depths d. Independent
+    of theory's mode sums: the check of both."""
+    import numpy as np
+    import scipy.sparse as sp
+    import scipy.sparse.linalg as spla
+    g = 9.81
+    w = 2 * math.pi / period
+    if c is None:
+        beta2, kw2, k = 0.0, 0.0, theory.wavenumber(period, depth)
+    else:
+        beta2, kw2 = g / c ** 2, (w / c) ** 2
+        k = theory.compressible_biesel_ratio(paddle, period, depth, c)[1]
+    h = depth / n_z
+    nx = int(round(length_depths * depth / h))
+    nxp, nzp = nx + 1, n_z + 1
+    z = -depth + h * np.arange(nzp)
+    shape = np.ones(nzp) if paddle == "piston" else (z + depth) / depth
+    U = 0.5 * w                                  # per metre of stroke
+    idx = lambda i, j: i * nzp + j
+    A = sp.lil_matrix((nxp * nzp, nxp * nzp), dtype=complex)
+    b = np.zeros(nxp * nzp, dtype=complex)
+    for i in range(nxp):
+        for j in range(nzp):
+            r = idx(i, j)
+            # lap phi - beta2 phi_z + kw2 phi, the ghosts folded in through the boundary rows
+            cx = {}                              # column -> coefficient
+            def add(ii, jj, v):
+                cx[idx(ii, jj)] = cx.get(idx(ii, jj), 0) + v
+            add(i, j, -4 / h ** 2 + kw2)
+            # x direction
+            if i == 0:            # ghost phi_{-1} = phi_1 - 2 h U f
+                add(1, j, 2 / h ** 2)
+                b[r] += 2 * h * U * shape[j] / h ** 2
+            elif i == nx:         # ghost phi_{N+1} = phi_{N-1} + 2 h i k phi_N
+                add(nx - 1, j, 2 / h ** 2)
+                add(nx, j, 2j * k * h / h ** 2)
+            else:
+                add(i - 1, j, 1 / h ** 2)
+                add(i + 1, j, 1 / h ** 2)
+            # z direction and the phi_z term
+            if j == 0:            # floor: ghost phi_{-1} = phi_1, phi_z = 0
+                add(i, 1, 2 / h ** 2)
+            elif j == n_z:        # surface: ghost phi_{+1} = phi_{-1} + 2 h (w^2/g) phi
+                add(i, n_z - 1, 2 / h ** 2)
+                add(i, n_z, 2 * h * w * w / g / h ** 2 - beta2 * w * w / g)
+            else:
+                add(i, j - 1, 1 / h ** 2 + beta2 / (2 * h))
+                add(i, j + 1, 1 / h ** 2 - beta2 / (2 * h))
+            for col, v in cx.items():
+                A[r, col] = v
+    phi = spla.spsolve(A.tocsc(), b)
+    top = phi.reshape(nxp, nzp)[:, -1]
+    return h * np.arange(nxp), w / 9.81 * np.abs(top)
+
+
+@pytest.mark.parametrize("paddle", ["piston", "flap"])
+def test_wavemaker_near_field_against_finite_differences(paddle):
+    """The evanescent modes' sum (theory.wavemaker_near_field) against an independent
+    finite-difference solution, 0.25-3 depths from the wall; far out it is Biesel's."""
+    import numpy as np
+    d, T = 0.3, 1.0
+    x, eta = _fd_wavemaker(paddle, T, d)
+    sel = x >= 0.25 * d - 1e-12
+    H = theory.wavemaker_near_field(paddle, T, d, x[sel])
+    assert np.max(np.abs(2 * eta[sel] / H - 1)) < 0.002     # measured 1.5e-4 / 2.7e-4
+    # the near field differs from Biesel by more than the check's tolerance at 0.25 d ...
+    assert abs(H[0] / theory.biesel_ratio(paddle, T, d) - 1) > 0.01
+    # ... and not at all 10 depths out
+    assert theory.wavemaker_near_field(paddle, T, d, [10 * d])[0] == pytest.approx(
+        theory.biesel_ratio(paddle, T, d), rel=1e-8)
+
+
+@pytest.mark.parametrize("paddle", ["piston", "flap"])
+def test_compressible_biesel_against_finite_differences(paddle):
+    """H/S in the weakly compressible, stratified fluid: the limit c -> infinity is Biesel's;
+    at c = 2 sqrt(g d) (an effect of a few %) the mode solution agrees with the finite
+    differences far out; at the fast preset's c0 = 5 sqrt(g d) the effect is small
+    (-0.2 % piston, -0.8 % flap at kd = 1.37: docs/results.md)."""
+    d, T = 0.3, 1.0
+    hs, k = theory.compressible_biesel_ratio(paddle, T, d, 1e5)
+    assert hs == pytest.approx(theory.biesel_ratio(paddle, T, d), rel=1e-8)
+    assert k == pytest.approx(theory.wavenumber(T, d), rel=1e-8)
+    c = 2 * math.sqrt(9.81 * d)
+    hs_c, _ = theory.compressible_biesel_ratio(paddle, T, d, c)
+    x, eta = _fd_wavemaker(paddle, T, d, c=c)
+    effect = hs_c / hs - 1
+    assert abs(effect) > 0.01
+    assert 2 * eta[-1] == pytest.approx(hs_c, rel=0.001)      # measured 1.3e-4
+    hs5, _ = theory.compressible_biesel_ratio(paddle, T, d, 5 * math.sqrt(9.81 * d))
+    assert -0.012 < hs5 / hs - 1 < 0
