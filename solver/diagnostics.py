@@ -453,6 +453,61 @@ def reflection_two_gauge(t, eta1, eta2, spacing, depth, f_range=None, g=G):
     return _reflection_result(f, a_i, a_r)
 
 
+def regular_wave_separation(t, etas, xs, period, depth, toward="+x", harmonics=1, g=G):
+    """Incident and reflected regular waves of one ``period`` (s) from two or more gauges at
+    ``xs`` (m; etas of shape (n, n_gauges), m, sampled at t in s, not necessarily uniformly or
+    over whole periods): the Mansard & Funke (1980) least squares at that frequency and its
+    first ``harmonics`` multiples, done in the time domain,
+    eta_p(t) = c_p + sum_n Re[(A_I,n E_pn + A_R,n conj(E_pn)) e^(i n w t)] with
+    E_pn = e^(-i k_n (x_p - x_1)) for an incident wave travelling ``toward`` "+x" (e^(+i k_n
+    ...) for "-x"), k_n the free wavenumber at period / n, a mean c_p per gauge. A window of a
+    period resolves the harmonics; the gauge geometry must not be singular at any k_n
+    (sqrt(1 - |sum_p E_pn^2|^2 / P^2) >= 0.1: for two gauges |sin k s| >= 0.1, the criterion
+    of ``reflection_two_gauge``). A bound (locked) harmonic travels at n k, not k_n, so part
+    of it reads as reflected. Returns dict: ``a_incident``, ``a_reflected`` (complex, m, at
+    x_1, the first harmonic), ``incident_harmonics``, ``reflected_harmonics`` (complex arrays
+    over n = 1..harmonics), ``kr`` (first harmonic's |A_R| / |A_I|) and ``rms_residual`` (m)."""
+    t, etas = _records(t, etas, 4)
+    xs = _finite_1d("xs", xs, 2)
+    if etas.ndim != 2 or etas.shape[1] != len(xs):
+        raise ValueError(f"etas must have shape ({len(t)}, {len(xs)}) (one column per gauge in "
+                         f"xs), got {etas.shape}")
+    period = _positive("period", period)
+    depth = _positive("depth", depth)
+    if toward not in ("+x", "-x"):
+        raise ValueError(f"toward must be '+x' or '-x', got {toward!r}")
+    if not (isinstance(harmonics, (int, np.integer)) and 1 <= harmonics <= 10):
+        raise ValueError(f"harmonics must be an integer in [1, 10], got {harmonics!r}")
+    P = len(xs)
+    sign = -1.0 if toward == "+x" else 1.0
+    cols = []
+    w = 2 * math.pi / period
+    for n in range(1, harmonics + 1):
+        k = wavenumber(period / n, depth, g)
+        E = np.exp(1j * sign * k * (xs - xs[0]))
+        if math.sqrt(max(1.0 - abs(np.sum(E ** 2)) ** 2 / P ** 2, 0.0)) < 0.1:
+            raise ValueError(f"the gauges at {xs.tolist()} m cannot separate waves of period "
+                             f"{period / n:.4g} s (harmonic {n}, wavelength "
+                             f"{2 * math.pi / k:.3g} m): spacings near whole half-wavelengths")
+        c, s_ = np.cos(n * w * t), np.sin(n * w * t)
+        # Re(Z e^{inwt}) = Re Z cos - Im Z sin, Z = (a + ib) E + (c + id) conj(E), per gauge
+        cols += [np.concatenate([E[p].real * c - E[p].imag * s_ for p in range(P)]),
+                 np.concatenate([-E[p].imag * c - E[p].real * s_ for p in range(P)]),
+                 np.concatenate([E[p].real * c + E[p].imag * s_ for p in range(P)]),
+                 np.concatenate([E[p].imag * c - E[p].real * s_ for p in range(P)])]
+    means = np.kron(np.eye(P), np.ones((len(t), 1)))
+    A = np.column_stack(cols + [means])
+    b = np.concatenate([etas[:, p] for p in range(P)])
+    sol, *_ = np.linalg.lstsq(A, b, rcond=None)
+    a_i = sol[0:4 * harmonics:4] + 1j * sol[1:4 * harmonics:4]
+    a_r = sol[2:4 * harmonics:4] + 1j * sol[3:4 * harmonics:4]
+    resid = b - A @ sol
+    return {"a_incident": complex(a_i[0]), "a_reflected": complex(a_r[0]),
+            "incident_harmonics": a_i, "reflected_harmonics": a_r,
+            "kr": abs(a_r[0]) / abs(a_i[0]) if abs(a_i[0]) > 0 else float("nan"),
+            "rms_residual": float(np.sqrt(np.mean(resid ** 2)))}
+
+
 def reflection_three_gauge(t, etas, xs, depth, f_range=None, g=G):
     """Incident and reflected waves from three or more gauges (Mansard & Funke 1980): per
     Fourier frequency, least squares for A_I, A_R in Z_p = A_I e^{-ik (x_p - x_1)} +

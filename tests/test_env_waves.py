@@ -18,13 +18,35 @@ def test_awas_and_the_linear_absorber_both_absorb_incident_waves():
     -98.7 (zero -202.3) at d/10. Which one wins is within the discretisation's reach: the
     claim that the tuned gain wins (-86.3 against -90.9 at d/10 before the delta term's
     hydrostatic fix) did not survive d/20 (-76.7 against -73.8 with that solver, -75.7
-    against -72.1 with a first version of the fix), so it is not asserted."""
-    env = gym.make("sph_gym/WaveAbsorb-v0", disturbance="paddle")
-    R_awas, *_ = rollout(env, Awas(env), seed=0)
-    R_lin, *_ = rollout(env, LinearAbsorber(env), seed=0)
-    R_0, *_ = rollout(env, Zero(), seed=0)
-    assert R_awas > 0.5 * R_0 and R_lin > 0.5 * R_0, (R_awas, R_lin, R_0)
-    assert abs(R_awas - R_lin) < 0.1 * abs(R_lin), (R_awas, R_lin)
+    against -72.1 with a first version of the fix), so it is not asserted.
+
+    The same episodes scored on the reflected waves alone (``reward="reflected"``: the
+    dynamics do not depend on the reward, so one rollout gives both scores; the surface
+    reward is rebuilt from ``info``): both absorbers send back under 15 % of the incident
+    height at the incident period over the last 3 s (measured 0.06-0.09) and score above -5
+    (-2.2 / -2.4 on v1), while the still wall reflects (Kr above 0.5; the tank between it
+    and the generating paddle resonates) and scores below -40 (-89)."""
+    env = gym.make("sph_gym/WaveAbsorb-v0", disturbance="paddle", reward="reflected")
+    out = {}
+    for name, pol in (("awas", Awas(env)), ("linear", LinearAbsorber(env)), ("zero", Zero())):
+        infos = []
+        R_refl, *_ = rollout(env, pol, seed=0, record=lambda e, o, i: infos.append(i))
+        R_surf = -sum(min(i["energy"] / i["initial_energy"], 4.0) for i in infos[1:])
+        kr = [i["reflection_coefficient"] for i in infos if i["sim_time"] >= 7.0 - 1e-9]
+        out[name] = (R_surf, R_refl, float(np.median(kr)))
+    (R_awas, Rr_awas, kr_awas), (R_lin, Rr_lin, kr_lin), (R_0, Rr_0, kr_0) = out.values()
+    assert R_awas > 0.5 * R_0 and R_lin > 0.5 * R_0, out
+    assert abs(R_awas - R_lin) < 0.1 * abs(R_lin), out
+    assert kr_awas < 0.15 and kr_lin < 0.15 and kr_0 > 0.5, out
+    assert Rr_awas > -5 and Rr_lin > -5 and Rr_0 < -40, out
+
+
+def test_reflected_reward_needs_regular_incident_waves():
+    with pytest.raises(ValueError, match="reward='reflected'"):
+        gym.make("sph_gym/WaveAbsorb-v0", reward="reflected")
+    with pytest.raises(ValueError, match="incident_motion"):
+        gym.make("sph_gym/WaveAbsorb-v0", disturbance="paddle", reward="reflected",
+                 incident_motion="jonswap")
 
 
 def test_irregular_incident_sea_redraws_its_phases_per_episode():

@@ -8,8 +8,8 @@ import numpy as np
 import pytest
 
 from solver.diagnostics import (GaugeArray, free_second_harmonic, harmonic_amplitudes,
-                                reflection_three_gauge, reflection_two_gauge, spectral_stats,
-                                spectrum)
+                                reflection_three_gauge, reflection_two_gauge,
+                                regular_wave_separation, spectral_stats, spectrum)
 from solver.theory import wavenumber
 
 DEPTH = 0.5          # m
@@ -58,6 +58,39 @@ def test_reflection_drops_singular_frequencies():
     with pytest.raises(ValueError, match="no frequency"):
         reflection_two_gauge(T_REG, etas[:, 0], etas[:, 1], s, DEPTH,
                              f_range=(0.99 / PERIOD, 1.01 / PERIOD))
+
+
+@pytest.mark.parametrize("toward", ["+x", "-x"])
+def test_regular_wave_separation_short_window(toward):
+    """One period sampled at 20 points (not a whole number of samples per period), three
+    gauges, the first three harmonics with known incident and reflected amplitudes and a mean
+    offset per gauge: recovered to round-off; with the noise of regular_sea, kr within 0.02
+    from a single period; and it agrees with the FFT-based three-gauge method on a long
+    record."""
+    sgn = -1.0 if toward == "+x" else 1.0
+    t = 3.0 + np.arange(20) * (PERIOD / 19.3)
+    amps = {1: (0.05 * np.exp(0.4j), 0.02 * np.exp(-1.1j)), 2: (0.004 * np.exp(1j), 0.003),
+            3: (0.0, 0.001j)}
+    etas = np.zeros((len(t), len(XS))) + np.array([0.002, -0.001, 0.0])
+    for n, (ai, ar) in amps.items():
+        E = np.exp(1j * sgn * wavenumber(PERIOD / n, DEPTH) * (XS - XS[0]))
+        etas += np.real((ai * E + ar * np.conj(E))[None, :] * np.exp(1j * n * W * t)[:, None])
+    r = regular_wave_separation(t, etas, XS, PERIOD, DEPTH, toward=toward, harmonics=3)
+    for n, (ai, ar) in amps.items():
+        assert abs(r["incident_harmonics"][n - 1] - ai) < 1e-12
+        assert abs(r["reflected_harmonics"][n - 1] - ar) < 1e-12
+    assert r["kr"] == pytest.approx(0.4, rel=1e-10)
+    if toward == "+x":
+        etas = regular_sea(0.3)
+        one = (T_REG >= 5.0) & (T_REG <= 5.0 + PERIOD)
+        r = regular_wave_separation(T_REG[one], etas[one], XS, PERIOD, DEPTH)
+        assert abs(r["kr"] - 0.3) < 0.02
+        r3 = reflection_three_gauge(T_REG, etas, XS, DEPTH, f_range=(0.5 / PERIOD, 1.5 / PERIOD))
+        assert regular_wave_separation(T_REG, etas, XS, PERIOD, DEPTH)["kr"] == pytest.approx(
+            r3["kr"], abs=0.01)
+    with pytest.raises(ValueError, match="cannot separate"):
+        regular_wave_separation(t, etas[:, :2] if toward == "-x" else etas[:len(t), :2],
+                                [0.0, math.pi / wavenumber(PERIOD, DEPTH)], PERIOD, DEPTH)
 
 
 def test_irregular_sea_spectral_stats():
@@ -154,6 +187,13 @@ T_OK = np.arange(400) * 0.02
     (lambda: harmonic_amplitudes(T_OK, ETA, 0.0), "period"),
     (lambda: harmonic_amplitudes(T_OK, ETA, 1.0, n_harmonics=0), "n_harmonics"),
     (lambda: harmonic_amplitudes(T_OK, ETA, 100.0), "span at least one period"),
+    (lambda: regular_wave_separation(T_OK, np.column_stack([ETA, ETA]), [0, 0.5], 0.0,
+                                     DEPTH), "period"),
+    (lambda: regular_wave_separation(T_OK, np.column_stack([ETA, ETA]), [0, 0.5], 1.0,
+                                     DEPTH, toward="up"), "toward"),
+    (lambda: regular_wave_separation(T_OK, np.column_stack([ETA, ETA]), [0, 0.5], 1.0,
+                                     DEPTH, harmonics=0), "harmonics"),
+    (lambda: regular_wave_separation(T_OK, ETA[:, None], [0, 0.5], 1.0, DEPTH), "etas"),
     (lambda: GaugeArray([]), "xs"),
     (lambda: GaugeArray([0.1, float("inf")]), "xs"),
     (lambda: GaugeArray([0.1], half_width=-0.01), "half_width"),

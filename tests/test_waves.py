@@ -28,8 +28,10 @@ def test_standing_wave_period_coarse_settled_start():
     assert r["error"] < 0.03, r
 
 
-def flume_height(paddle, period, d, dx, stroke_height_ratio=0.08, n_periods=7, probe_depths=3.0):
-    """Run a sine flume (solver.validation.biesel); return (measured H at the probe, Biesel H)."""
+def flume_height(paddle, period, d, dx, stroke_height_ratio=0.08, n_periods=6, probe_depths=3.0):
+    """Run a sine flume (solver.validation.biesel); return (measured H at the probe, Biesel H).
+    Six periods hold biesel's window (the front at the probe plus two periods, then three) for
+    T = 1.0 and 1.5 s at 3 d, so the result is the seven-period run's to the last digit."""
     r = validation.biesel(paddle, period=period, depth=d, dx=dx,
                           height_over_depth=stroke_height_ratio, probe_depths=probe_depths,
                           n_periods=n_periods)

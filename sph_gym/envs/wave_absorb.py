@@ -20,7 +20,17 @@ INCIDENT_MOTIONS = ("sine", "second_order", "jonswap", "pierson_moskowitz")
 # "modal_energy" (backend="linear" only): the model's exact wave energy, kinetic included
 # (``LinearTank.wave_energy``): a smoother training signal than the potential energy, which a
 # standing wave trades back and forth; not measurable in SPH, so score with "surface_waves"
-REWARDS = ("surface", "surface_waves", "modal_energy")
+# "reflected" (disturbance="paddle", regular incident waves): the waves the agent's wall sends
+# back, separated from the incident ones at a three-gauge array mid-tank (Mansard & Funke 1980,
+# at the incident period and its first REFLECTION_HARMONICS multiples, over the last incident
+# period: ``solver.diagnostics.regular_wave_separation``), sum_n |A_R,n|^2 over the incident
+# wave's nominal a_i^2 -- Kr^2 when the wall reflects at the incident period only (the
+# harmonics count so that a wall making waves at 2w or 3w is not rewarded for it)
+REWARDS = ("surface", "surface_waves", "modal_energy", "reflected")
+# the separation's gauges: x_1 = length / 2 - L / 8, then x_1 + L / 10 and x_1 + L / 4
+# (L the incident wavelength; the spacings of solver.validation.awas_reflection)
+REFLECTION_GAUGE_SPACINGS = (0.0, 0.1, 0.25)
+REFLECTION_HARMONICS = 3
 HUMP_MODES = 8            # sloshing modes the "hump" is decomposed on
 HUMP_CENTRE = (0.3, 0.9)  # range of the hump's centre, fractions of the tank length
 # "rising": flat, each mode's velocity field (v0: the modes peak at different times, so the
@@ -53,6 +63,22 @@ class WaveAbsorbEnv(FlumeEnv):
     of the height field, over the energy ``E_0`` put in by the disturbance. A standing wave
     trades E_s against kinetic energy, so undisturbed sloshing averages about -1/2 per step and
     a calm tank 0. Clipped to [-4, 0].
+
+    ``reward="reflected"`` (disturbance "paddle" with regular incident waves only): the waves
+    the agent's wall sends back, ``r = -min(sum_n |A_R,n|^2 / a_i^2, 4)``, a_i the incident
+    wave's nominal amplitude and A_R,n the reflected amplitudes at the incident period and its
+    second and third harmonics, separated from the incident waves at three gauges mid-tank
+    (x_1 = length/2 - L/8, x_1 + L/10, x_1 + L/4; ``REFLECTION_GAUGE_SPACINGS``) over the last
+    incident period (Mansard & Funke 1980 in the time domain,
+    ``solver.diagnostics.regular_wave_separation``); 0 until a period has been recorded. A
+    perfect absorber scores 0 (linear theory: a piston can cancel a regular wave's reflection
+    exactly), a still wall about -1 per step once the reflection is back (the tank between it
+    and the generating paddle resonates: more). The task value of the observation is this
+    ratio; ``info`` adds ``reflection_coefficient`` (first harmonic, measured |A_R|/|A_I|),
+    ``reflected_amplitude``, ``incident_amplitude`` (m) and ``reflected_energy_ratio``. On the
+    default incident wave the classic absorbers already reach Kr 0.06-0.09 (return -2.2 / -2.4
+    over 10 s against the still wall's -89, d/10): no headroom there; with ``max_stroke`` 5 mm
+    they reach Kr 0.35-0.37 (docs/results.md).
 
     ## Starting State
     The settled still tank (cached), then a disturbance drawn from ``self.np_random`` and
@@ -99,8 +125,9 @@ class WaveAbsorbEnv(FlumeEnv):
     ``max_speed`` (0.3 m/s), ``max_accel`` (3 m/s^2), ``cache_dir``, ``threads``), plus
     ``disturbance`` ("slosh", "hump" or "paddle"), ``amplitude_range`` (fraction of depth,
     default (0.03, 0.08), at most 0.15), ``modes`` (the sloshing modes "slosh" draws from,
-    default (1, 2, 3)), ``reward`` ("surface", "surface_waves", or "modal_energy": the linear model's exact
-    wave energy, kinetic included, for training on ``backend="linear"``), ``observe_rate`` and
+    default (1, 2, 3)), ``reward`` ("surface", "surface_waves", "modal_energy": the linear model's exact
+    wave energy, kinetic included, for training on ``backend="linear"``, or "reflected": see
+    Rewards), ``observe_rate`` and
     ``time_feature`` (see Versions), ``hump_start`` ("rising" or "raised"; how the "hump"
     disturbance starts, see Starting State), ``backend`` ("sph" or "linear": the modal model of
     ``solver.modal``, with ``linear_modes`` (32), ``linear_zeta`` (0) and ``linear_substep``
@@ -126,6 +153,12 @@ class WaveAbsorbEnv(FlumeEnv):
         if reward == "modal_energy" and kwargs.get("backend", "sph") != "linear":
             raise ValueError("reward='modal_energy' is the linear model's exact energy: it needs "
                              "backend='linear' (score SPH runs with 'surface_waves')")
+        if reward == "reflected" and (disturbance != "paddle"
+                                      or incident_motion not in ("sine", "second_order")):
+            raise ValueError("reward='reflected' separates regular incident waves from their "
+                             "reflection: it needs disturbance='paddle' with incident_motion "
+                             f"'sine' or 'second_order', got disturbance={disturbance!r}, "
+                             f"incident_motion={incident_motion!r}")
         self.reward_kind = reward
         # how the "hump" disturbance starts (v1 registers "raised"; "slosh" and "paddle" do
         # not read it)
@@ -176,6 +209,18 @@ class WaveAbsorbEnv(FlumeEnv):
 
         self.e0 = 1.0
         self._e_s = 0.0
+        self._refl = 0.0
+        self._sep = None
+        if reward == "reflected":
+            lam = theory.wavelength(self.incident_period, self.depth, self.scene.physics.g)
+            x1 = 0.5 * self.length - lam / 8.0
+            self.reflection_gauges = tuple(x1 + f * lam for f in REFLECTION_GAUGE_SPACINGS)
+            from solver.diagnostics import regular_wave_separation
+            # the gauges must separate every harmonic counted (ValueError naming the one
+            # that fails; not for the default periods and depths)
+            regular_wave_separation(np.arange(4.0), np.zeros((4, 3)), self.reflection_gauges,
+                                    self.incident_period, self.depth,
+                                    harmonics=REFLECTION_HARMONICS, g=self.scene.physics.g)
 
     # ----------------------------------------------------------------- disturbance
     def _mode_velocity(self, x, z, n, amp):
@@ -219,6 +264,10 @@ class WaveAbsorbEnv(FlumeEnv):
             self._disturbance_info = {"incident_height": H, "incident_period": self.incident_period,
                                       "incident_motion": self.incident_motion}
             self._e_s = self._energy()
+            if self.reward_kind == "reflected":
+                self._gauge_t, self._gauge_eta = [], []
+                self._refl, self._sep = 0.0, None
+                self._record_gauges()
             return
         # the disturbance as sloshing modes {n: amplitude}, each eta_n = a_n cos(k_n x) sin(w_n t)
         if self.disturbance == "slosh":
@@ -321,10 +370,34 @@ class WaveAbsorbEnv(FlumeEnv):
             return self.tank.wave_energy() * self.scene.width
         return self._surface_energy(remove_mean=self.reward_kind == "surface_waves")
 
+    def _record_gauges(self):
+        """Add the separation gauges' elevations now; keep the last incident period of them,
+        and once it is full separate the waves (before that no reflection has been measured:
+        reflected energy 0)."""
+        T = self.incident_period
+        self._gauge_t.append(self.time)
+        self._gauge_eta.append([self.elevation(x) for x in self.reflection_gauges])
+        while self._gauge_t[-1] - self._gauge_t[0] > T + 1e-9:
+            self._gauge_t.pop(0)
+            self._gauge_eta.pop(0)
+        if self._gauge_t[-1] - self._gauge_t[0] < T - 0.5 * self.dt:
+            return
+        from solver.diagnostics import regular_wave_separation
+        self._sep = regular_wave_separation(self._gauge_t, self._gauge_eta,
+                                            self.reflection_gauges, T, self.depth, toward="-x",
+                                            harmonics=REFLECTION_HARMONICS,
+                                            g=self.scene.physics.g)
+        a_i = 0.5 * self.incident_height
+        self._refl = float(np.sum(np.abs(self._sep["reflected_harmonics"]) ** 2)) / (a_i * a_i)
+
     def _after_step(self):
         self._e_s = self._energy()
+        if self.reward_kind == "reflected":
+            self._record_gauges()
 
     def _reward(self, a):
+        if self.reward_kind == "reflected":
+            return -min(self._refl, 4.0)
         return -min(self._e_s / self.e0, 4.0)
 
     def _task_bounds(self):
@@ -335,12 +408,21 @@ class WaveAbsorbEnv(FlumeEnv):
         # so a policy sees the same thing on both backends
         if self.reward_kind == "modal_energy":
             return np.array([min(self._surface_energy(remove_mean=True) / self.e0, 4.0)])
+        if self.reward_kind == "reflected":
+            return np.array([min(self._refl, 4.0)])
         return np.array([min(self._e_s / self.e0, 4.0)])
 
     def _task_info(self):
         surface = self._e_s if self.reward_kind == "surface" else self._surface_energy()
-        return {"energy": self._e_s, "surface_energy": surface, "initial_energy": self.e0,
-                **getattr(self, "_disturbance_info", {})}
+        out = {"energy": self._e_s, "surface_energy": surface, "initial_energy": self.e0,
+               **getattr(self, "_disturbance_info", {})}
+        if self.reward_kind == "reflected":
+            sep = self._sep
+            out.update(reflected_energy_ratio=self._refl,
+                       reflected_amplitude=abs(sep["a_reflected"]) if sep else float("nan"),
+                       incident_amplitude=abs(sep["a_incident"]) if sep else float("nan"),
+                       reflection_coefficient=sep["kr"] if sep else float("nan"))
+        return out
 
 
 class StrokeLimitedAbsorbEnv(WaveAbsorbEnv):
