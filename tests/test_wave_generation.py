@@ -34,8 +34,8 @@ def test_first_order_generation_radiates_the_predicted_free_harmonic(second_orde
 
 
 def test_second_order_generation_suppresses_the_free_harmonic(second_order_runs):
-    """The second-order paddle motion removes most of the free harmonic: 49 % at d/10,
-    66 % at d/15, 69 % at d/20, 70.2 % at d/30 (the issue asks 70 %; ~0.9 mm stays from d/15
+    """The second-order paddle motion removes most of the free harmonic: 55 % at d/10 (49 %
+    before the delta term's hydrostatic fix; 2.55 -> 1.14 mm), 66 % at d/15, 69 % at d/20, 70.2 % at d/30 (the issue asks 70 %; ~0.9 mm stays from d/15
     on: the SPH's weak transfer of the short 2w wave or the theory's missing evanescent
     terms, docs/results.md)."""
     first, second = second_order_runs
@@ -46,17 +46,19 @@ def test_second_order_generation_suppresses_the_free_harmonic(second_order_runs)
 
 def test_irregular_sea_keeps_its_peak_period_and_spectrum():
     """JONSWAP (Hs 0.04 m, Tp 1 s, gamma 3.3) over 100 peak periods, gauge at 3 depths.
-    Tp (S^4-weighted peak) within 5 %. Hm0 at d/10 is 20 % low (-10 % at d/20): the fast
-    preset damps a broad-band sea faster than a regular wave (and a regular wave's height
-    at 3 d falls by ~10 % over the first 20 s at d/10) -- the speed-against-error issue's
-    gap, not the generation's: the components' own Hm0 is exact (tests/test_wavegen.py)."""
+    Tp (S^4-weighted peak) within 5 % (measured -0.95 %). Hm0 at d/10 is 13.2 % low (22 %
+    before the delta term's hydrostatic fix; -10 % at d/20 before it): the fast preset's own
+    loss and the paddle's near-field deficit (~5 % for a regular wave at 3 d, docs/results.md
+    "Where the paddle's wave height goes") -- the speed-against-error issue's gap, not the
+    generation's: the components' own Hm0 is exact (tests/test_wavegen.py)."""
     r = validation.irregular_generation(dx=0.03, scheme=FAST)
     assert abs(r["tp_error"]) < 0.05
-    assert -0.3 < r["hm0_error"] < 0.0
+    assert -0.2 < r["hm0_error"] < 0.0
     # the shape over 0.7-1.6 fp (each spectrum normalised to unit energy there; L1
-    # distance 0 = same shape, 2 = disjoint): 0.18 from the target sea's (measured at d/10),
-    # and nearer JONSWAP's than Pierson-Moskowitz's (the analytic pair is 0.41 apart)
-    assert r["shape_error"] < 0.25
+    # distance 0 = same shape, 2 = disjoint): 0.091 from the target sea's (measured at d/10;
+    # 0.18 before the hydrostatic fix), and nearer JONSWAP's than Pierson-Moskowitz's (the
+    # analytic pair is 0.41 apart)
+    assert r["shape_error"] < 0.15
     f, S = r["f"], r["S"]
     band = (f >= 0.7) & (f <= 1.6)
 
@@ -66,13 +68,13 @@ def test_irregular_sea_keeps_its_peak_period_and_spectrum():
 
 
 def test_focused_group_focuses_at_the_fast_preset():
-    """The same group at d/10 (CI's resolution): place within Lp/10 and time within 0.1 Tp
-    as asked (measured +0.004 m, +0.019 s); the crest 15 % low (the short components'
-    dissipation), bounded at 20 % here -- the 10 % asked holds at d/20 (the slow test below)."""
+    """The same group at d/10 (CI's resolution): place within Lp/10, time within 0.1 Tp and
+    the crest within 10 % of linear theory, as the issue asks (measured -0.062 m, +0.023 s,
+    -4.6 %; before the delta term's hydrostatic fix the crest was 15 % low at d/10)."""
     r = validation.focused_generation(dx=0.03, scheme=FAST, span_wavelengths=0.5)
     assert abs(r["dx_error"]) < 0.1 * r["wavelength"]
     assert abs(r["dt_error"]) < 0.1
-    assert -0.2 < r["crest_error"] < 0.0
+    assert abs(r["crest_error"]) < 0.1
 
 
 @pytest.mark.slow
