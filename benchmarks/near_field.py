@@ -22,7 +22,9 @@ Columns: ``H/H_lin`` -- the gauges' first-harmonic height over the theory's at t
 1.5 to 4.5 d, at 3 d (a single gauge scatters by +-1.5 % at d/10); ``power`` -- the
 paddle's mean power over E c_g of Biesel's wave, as a height sqrt(P / P_B); ``KE`` -- the
 height from the mean kinetic energy in [1.5 d, 1.5 d + L] (velocities averaged in 2 dx cells
-first, so particle-scale noise does not count), E_kin = rho g H^2 L / 16; ``velocity`` --
+first, so particle-scale noise does not count), E_kin = rho g H^2 L / 16; ``particle-scale KE`` -- the kinetic energy the 2 dx cells' averages leave out (the
+particles' motion about their cell's mean), over Biesel's wave's kinetic energy on the span;
+``velocity`` --
 the height from the first harmonic of the horizontal velocity averaged in fixed 2 dx cells
 below the troughs over the same span, fitted to linear theory's cosh k(z + d) profile;
 ``gauges on the KE span`` -- the gauges' mean over the same span; ``mass gauges`` -- the same
@@ -86,7 +88,7 @@ def run(paddle="piston", d_over_dx=10, hod=0.1, period=1.0, t_shift=0.0, wall_al
     ramp = next(p for p in sc.planes if p.name == "paddle").motion.ramp
     t_a = ramp + xs[-1] / cg + 2 * T + t_shift
     t_b = t_a + 4 * T
-    ts, eta, xw, work, ke, ucell, mass_col = [], [], [], [], [], [], []
+    ts, eta, xw, work, ke, ke_raw, ucell, mass_col = [], [], [], [], [], [], [], []
     cell = 2 * dx
     z0 = sc.tank_lo[-1]
     n_cx = int((span[1] - span[0]) / cell)
@@ -108,6 +110,7 @@ def run(paddle="piston", d_over_dx=10, hod=0.1, period=1.0, t_shift=0.0, wall_al
             _, inv, cnt = np.unique(key, return_inverse=True, return_counts=True)
             mv = [np.bincount(inv, pt.v[sel, k]) for k in range(2)]
             ke.append(0.5 * sim.mass * float(np.sum((mv[0] ** 2 + mv[1] ** 2) / cnt)))
+            ke_raw.append(0.5 * sim.mass * float(np.sum(pt.v[sel] ** 2)))
             # the horizontal velocity averaged in fixed cells below the troughs
             ix = np.floor((pt.x[sel, 0] - span[0]) / cell).astype(np.int64)
             iz = np.floor((pt.x[sel, 1] - z0) / cell).astype(np.int64)
@@ -118,9 +121,10 @@ def run(paddle="piston", d_over_dx=10, hod=0.1, period=1.0, t_shift=0.0, wall_al
             ucell.append(num / np.maximum(den, 1))
         else:
             ke.append(np.nan)
+            ke_raw.append(np.nan)
             ucell.append(np.full(n_cx * n_cz, np.nan))
-    ts, eta, xw, work, ke, ucell, mass_col = map(np.asarray, (ts, eta, xw, work, ke, ucell,
-                                                              mass_col))
+    ts, eta, xw, work, ke, ke_raw, ucell, mass_col = map(
+        np.asarray, (ts, eta, xw, work, ke, ke_raw, ucell, mass_col))
     m = (ts >= t_a - 1e-9) & (ts <= t_b + 1e-9)
     w = 2 * math.pi / T
     A = np.stack([np.ones(m.sum()), np.cos(w * ts[m]), np.sin(w * ts[m])], axis=1)
@@ -142,7 +146,9 @@ def run(paddle="piston", d_over_dx=10, hod=0.1, period=1.0, t_shift=0.0, wall_al
     P = np.linalg.lstsq(Aw, work[m], rcond=None)[0][1]
     rho0 = sc.physics.rho0
     P_b = rho0 * G * Hb ** 2 / 8 * cg
-    H_ke = math.sqrt(16 * np.nanmean(ke[m]) / (rho0 * G * (span[1] - span[0])))
+    e_wave = rho0 * G * Hb ** 2 / 16 * (span[1] - span[0])     # Biesel's kinetic energy there
+    H_ke = math.sqrt(np.nanmean(ke[m]) / e_wave) * Hb
+    noise = (np.nanmean(ke_raw[m]) - np.nanmean(ke[m])) / e_wave
     # the height from the velocity field: u = (w H / 2) cosh k(z + d) / sinh kd (linear theory)
     cu = np.linalg.lstsq(A, ucell[m], rcond=None)[0]
     u_amp = np.hypot(cu[1], cu[2])
@@ -159,7 +165,7 @@ def run(paddle="piston", d_over_dx=10, hod=0.1, period=1.0, t_shift=0.0, wall_al
             "H_over_Hb": (H / Hb).tolist(),
             "near_1_3d": float(np.mean((H / H_lin)[(xs >= d - 1e-9) & (xs <= 3 * d + 1e-9)])),
             "fit_3d": float(np.polyval(line, 3 * d)),
-            "power": math.sqrt(P / P_b), "ke": H_ke / Hb, "velocity": H_u / Hb,
+            "power": math.sqrt(P / P_b), "ke": H_ke / Hb, "velocity": H_u / Hb, "subcell_ke": noise,
             "gauges_span": float(np.mean((H / Hb)[on_span])),
             "mass_gauges_span": float(np.mean((H_mass / Hb)[on_span])),
             "second_harmonic": float(np.mean((H2 / H)[on_span])),
@@ -194,12 +200,12 @@ def main(argv=None):
           "NUMBA_NUM_THREADS says otherwise). Piston unless said; T = 1 s, d = 0.3 m "
           "(kd = 1.37), H = 0.1 d; heights against Biesel's unless said.\n",
           "| case | H/H_lin, 1-3 d | H at 3 d (fit 1.5-4.5 d) | power (as a height) | KE height "
-          "[1.5 d, 1.5 d + L] | velocity height, same span | gauges on the KE span | mass gauges, same span | 2nd harmonic / 1st (mean, max on the span) | k / k_th | stroke | compressible "
+          "[1.5 d, 1.5 d + L] | particle-scale KE / Biesel's KE, same span | velocity height, same span | gauges on the KE span | mass gauges, same span | 2nd harmonic / 1st (mean, max on the span) | k / k_th | stroke | compressible "
           "theory | mean level (mm) |",
-          "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+          "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
         md.append(f"| {r['case']} | {pct(r['near_1_3d'])} | {pct(r['fit_3d'])} | "
-                  f"{pct(r['power'])} | {pct(r['ke'])} | {pct(r['velocity'])} | {pct(r['gauges_span'])} | "
+                  f"{pct(r['power'])} | {pct(r['ke'])} | {100 * r['subcell_ke']:.1f} % | {pct(r['velocity'])} | {pct(r['gauges_span'])} | "
                   f"{pct(r['mass_gauges_span'])} | "
                   f"{r['second_harmonic']:.3f}, {r['second_harmonic_max']:.3f} | "
                   f"{r['k_ratio']:.4f} | {r['stroke_ratio']:.4f} | {pct(r['compressible'])} | "
