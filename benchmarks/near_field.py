@@ -13,7 +13,9 @@ Cases (the fast preset unless said): ``base`` (piston, T = 1 s, H = 0.1 d, d/10)
 there too), ``c10`` (c0 = 10 sqrt(g d)), ``hat1`` (the gauges' hat 1 dx wide instead of 2: what the
 gauge's own spatial average costs), ``delta003`` (delta 0.03), ``cfl02`` (cfl 0.2: the time
 integration), ``support35`` / ``support28`` (kernel support 3.5 / 2.8 dx instead of 3: more / fewer
-neighbours). Each runs a flume of 3 d + 5 wavelengths with an absorbing zone over the
+neighbours), ``still`` (H = 0.001 d: the same scene and window without a wave to speak of;
+its kinetic-energy columns times (0.001 / 0.1)^2 are the still water's share of the base
+case's). Each runs a flume of 3 d + 5 wavelengths with an absorbing zone over the
 last (its reflection returns after the window) and measures over 4 periods from the time the
 front has passed the last gauge plus 2 periods.
 
@@ -55,6 +57,7 @@ CASES = {
     "cfl02": {"cfl": 0.2},
     "support35": {"support": 3.5},
     "support28": {"support": 2.8},
+    "still": {"hod": 0.001},
 }
 
 
