@@ -478,6 +478,9 @@ def regular_wave_separation(t, etas, xs, period, depth, toward="+x", harmonics=1
         raise ValueError(f"toward must be '+x' or '-x', got {toward!r}")
     if not (isinstance(harmonics, (int, np.integer)) and 1 <= harmonics <= 10):
         raise ValueError(f"harmonics must be an integer in [1, 10], got {harmonics!r}")
+    if len(t) < 2 * harmonics + 1:
+        raise ValueError(f"t must hold at least 2 harmonics + 1 = {2 * harmonics + 1} samples "
+                         f"(a cosine and a sine per harmonic and a mean), got {len(t)}")
     P = len(xs)
     sign = -1.0 if toward == "+x" else 1.0
     cols = []

@@ -77,7 +77,8 @@ def wavemaker_near_field(paddle, period, depth, x, stroke=1.0, n_modes=60, g=G):
     peak at the still-water level) at distances ``x`` (m, an array) from its mean position:
     the progressive mode plus ``n_modes`` evanescent ones (Dean & Dalrymple 1991, sec. 6.2;
     docs/physics.md, "Wavemakers"). Far from the wall it is Biesel's H; within ~2 depths the
-    evanescent modes add to it (they make the height at the wall itself larger)."""
+    evanescent modes change it (at kd = 1.37 a piston's is 2 % above Biesel's at 0.25 d, a
+    flap's 2.3 % below at 0.4 d)."""
     import numpy as np
     for name, val in (("period", period), ("depth", depth), ("stroke", stroke)):
         if not val > 0:
@@ -104,8 +105,9 @@ def wavemaker_near_field(paddle, period, depth, x, stroke=1.0, n_modes=60, g=G):
 
 
 def compressible_biesel_ratio(paddle, period, depth, c, g=G):
-    """H/S of a wavemaker in a barotropic fluid of (constant) sound speed ``c`` (m/s) at rest
-    under gravity, the weakly compressible fluid of the solver: the velocity potential obeys
+    """H/S of a wavemaker in a barotropic fluid of constant sound speed ``c`` (m/s) at rest
+    under gravity, the weakly compressible fluid of the solver with its sound speed taken
+    constant (the Tait fluid's c^2 rises ~25 % to the floor at c0 = 5 sqrt(g d)): the velocity potential obeys
     phi_tt = c^2 lap phi - g phi_z (docs/physics.md, "Wavemakers"), its progressive mode is
     e^(beta z) [cosh m(z + d) - (beta / m) sinh m(z + d)] with beta = g / (2 c^2) and
     k^2 = m^2 - beta^2 + w^2 / c^2, and the modes are orthogonal under the weight
@@ -126,6 +128,10 @@ def compressible_biesel_ratio(paddle, period, depth, c, g=G):
 
     k0 = wavenumber(period, depth, g)
     a, b = 0.5 * k0, 2.0 * k0                     # surface(a) < 0 < surface(b)
+    if not (surface(a) < 0 < surface(b)):
+        raise ValueError(f"no progressive mode found near the incompressible k = {k0:.4g} 1/m "
+                         f"for c = {c!r} m/s: the sound speed must be well above sqrt(g d) = "
+                         f"{math.sqrt(g * depth):.3g} m/s")
     for _ in range(200):
         mid = 0.5 * (a + b)
         if surface(mid) < 0:

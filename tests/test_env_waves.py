@@ -24,7 +24,7 @@ def test_awas_and_the_linear_absorber_both_absorb_incident_waves():
     dynamics do not depend on the reward, so one rollout gives both scores; the surface
     reward is rebuilt from ``info``): both absorbers send back under 15 % of the incident
     height at the incident period over the last 3 s (measured 0.06-0.09) and score above -5
-    (-2.2 / -2.4 on v1), while the still wall reflects (Kr above 0.5; the tank between it
+    (-2.2 / -2.4 for the same episodes on v1, whose dynamics are v0's), while the still wall reflects (Kr above 0.5; the tank between it
     and the generating paddle resonates) and scores below -40 (-89)."""
     env = gym.make("sph_gym/WaveAbsorb-v0", disturbance="paddle", reward="reflected")
     out = {}

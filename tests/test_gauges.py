@@ -194,6 +194,8 @@ T_OK = np.arange(400) * 0.02
     (lambda: regular_wave_separation(T_OK, np.column_stack([ETA, ETA]), [0, 0.5], 1.0,
                                      DEPTH, harmonics=0), "harmonics"),
     (lambda: regular_wave_separation(T_OK, ETA[:, None], [0, 0.5], 1.0, DEPTH), "etas"),
+    (lambda: regular_wave_separation(T_OK[:6], np.column_stack([ETA, ETA])[:6], [0, 0.5], 1.0,
+                                     DEPTH, harmonics=3), "samples"),
     (lambda: GaugeArray([]), "xs"),
     (lambda: GaugeArray([0.1, float("inf")]), "xs"),
     (lambda: GaugeArray([0.1], half_width=-0.01), "half_width"),

@@ -152,6 +152,7 @@ def test_compressible_biesel_against_finite_differences(paddle):
     at c = 2 sqrt(g d) (an effect of a few %) the mode solution agrees with the finite
     differences far out; at the fast preset's c0 = 5 sqrt(g d) the effect is small
     (-0.2 % piston, -0.8 % flap at kd = 1.37: docs/results.md)."""
+    import numpy as np
     d, T = 0.3, 1.0
     hs, k = theory.compressible_biesel_ratio(paddle, T, d, 1e5)
     assert hs == pytest.approx(theory.biesel_ratio(paddle, T, d), rel=1e-8)
@@ -161,6 +162,9 @@ def test_compressible_biesel_against_finite_differences(paddle):
     x, eta = _fd_wavemaker(paddle, T, d, c=c)
     effect = hs_c / hs - 1
     assert abs(effect) > 0.01
-    assert 2 * eta[-1] == pytest.approx(hs_c, rel=0.001)      # measured 1.3e-4
+    # beyond 2 d the evanescent modes are gone: the FD height is the mode's everywhere there
+    # (the interior, not only the radiation node, whose condition uses the mode's k)
+    far = x >= 2 * d
+    assert np.max(np.abs(2 * eta[far] / hs_c - 1)) < 0.002     # measured 1.3e-4 at the end
     hs5, _ = theory.compressible_biesel_ratio(paddle, T, d, 5 * math.sqrt(9.81 * d))
     assert -0.012 < hs5 / hs - 1 < 0

@@ -76,9 +76,13 @@ class WaveAbsorbEnv(FlumeEnv):
     and the generating paddle resonates: more). The task value of the observation is this
     ratio; ``info`` adds ``reflection_coefficient`` (first harmonic, measured |A_R|/|A_I|),
     ``reflected_amplitude``, ``incident_amplitude`` (m) and ``reflected_energy_ratio``. On the
-    default incident wave the classic absorbers already reach Kr 0.06-0.09 (return -2.2 / -2.4
+    default incident wave the classic absorbers already reach Kr 0.06-0.07 (return -2.2 / -2.4
     over 10 s against the still wall's -89, d/10): no headroom there; with ``max_stroke`` 5 mm
-    they reach Kr 0.35-0.37 (docs/results.md).
+    they reach Kr 0.35-0.37 (docs/results.md). A measure of the reflection more than a training
+    reward yet: waves the wall makes at other frequencies than the incident period's first
+    three harmonics are mostly not counted over a one-period window (of a wave at 0.25 / 0.5 /
+    1.5 / 2.5 w about 6 / 31 / 71 / 9 % of its energy is), so an agent could make a seiche for
+    free; score a learned policy on the surface reward too.
 
     ## Starting State
     The settled still tank (cached), then a disturbance drawn from ``self.np_random`` and
@@ -377,10 +381,12 @@ class WaveAbsorbEnv(FlumeEnv):
         T = self.incident_period
         self._gauge_t.append(self.time)
         self._gauge_eta.append([self.elevation(x) for x in self.reflection_gauges])
-        while self._gauge_t[-1] - self._gauge_t[0] > T + 1e-9:
+        # the shortest window of samples that spans a whole period (T to T + dt, whatever
+        # T / dt is)
+        while len(self._gauge_t) > 2 and self._gauge_t[-1] - self._gauge_t[1] >= T - 1e-9:
             self._gauge_t.pop(0)
             self._gauge_eta.pop(0)
-        if self._gauge_t[-1] - self._gauge_t[0] < T - 0.5 * self.dt:
+        if self._gauge_t[-1] - self._gauge_t[0] < T - 1e-9:
             return
         from solver.diagnostics import regular_wave_separation
         self._sep = regular_wave_separation(self._gauge_t, self._gauge_eta,
@@ -404,8 +410,8 @@ class WaveAbsorbEnv(FlumeEnv):
         return np.array([0.0]), np.array([4.0])
 
     def _task_obs(self):
-        # the surface's energy (about its mean unless reward="surface"), whatever the reward,
-        # so a policy sees the same thing on both backends
+        # the surface's energy (about its mean unless reward="surface"; the reflected energy
+        # ratio for reward="reflected"), so a policy sees the same thing on both backends
         if self.reward_kind == "modal_energy":
             return np.array([min(self._surface_energy(remove_mean=True) / self.e0, 4.0)])
         if self.reward_kind == "reflected":
