@@ -222,7 +222,9 @@ class WaveAbsorbEnv(FlumeEnv):
             from solver.diagnostics import regular_wave_separation
             # the gauges must separate every harmonic counted (ValueError naming the one
             # that fails; not for the default periods and depths)
-            regular_wave_separation(np.arange(4.0), np.zeros((4, 3)), self.reflection_gauges,
+            n_check = 2 * REFLECTION_HARMONICS + 1
+            regular_wave_separation(np.arange(float(n_check)), np.zeros((n_check, 3)),
+                                    self.reflection_gauges,
                                     self.incident_period, self.depth,
                                     harmonics=REFLECTION_HARMONICS, g=self.scene.physics.g)
 
