@@ -298,6 +298,103 @@ def wave_height_over_time(period=1.0, height=0.024, depth=0.3, dx=None, physics=
             "error": 1.0 - H[-1, -1] / H[0, -1], **_cost(sim, t0, n0)}
 
 
+def _packet_energies(sim, x_span, cell):
+    """(kinetic energy of the 2-``cell`` cells' mean velocities, surface heights every dx)
+    over ``x_span`` (m): what ``wave_packet`` records."""
+    pt = sim.particles
+    sel = (pt.x[:, 0] > x_span[0]) & (pt.x[:, 0] < x_span[1])
+    key = (np.floor(pt.x[sel, 0] / cell).astype(np.int64) * 100000
+           + np.floor(pt.x[sel, -1] / cell).astype(np.int64))
+    _, inv, cnt = np.unique(key, return_inverse=True, return_counts=True)
+    mv2 = sum(np.bincount(inv, pt.v[sel, q]) ** 2 for q in range(sim.dim))
+    edges = np.arange(x_span[0], x_span[1] + 1e-9, sim.scene.dx)
+    return 0.5 * sim.mass * float(np.sum(mv2 / cnt)), sim.surface_heights(edges), edges
+
+
+def wave_packet(period=1.0, amplitude=0.015, depth=0.3, dx=None, sigma=1.5, x0=5.0,
+                length=16.0, duration=6.0, settle=2.0, physics=None, scheme=None):
+    """How fast a free wave loses its energy, without a paddle and without reading a gauge's
+    height: a Gaussian packet of linear progressive waves, eta = a exp(-((x - x0)/sigma)^2)
+    cos k x at t = 0 (the particles moved by linear theory's displacement, given its velocity
+    and the pressure of the raised surface), travelling toward +x in a flume still along its
+    whole length (the wall at x = 0 does not move; an absorbing zone over the last
+    wavelength, which the packet does not reach within ``duration``). A control run without the
+    packet (same scene, same settle) is subtracted: E(t) = KE + PE of the packet over linear
+    theory's E = rho g a^2 sigma sqrt(pi/2) / 2 per metre of span, KE from the 2 dx cells'
+    mean velocities (particle-scale motion left out), PE = rho g / 2 int (eta - eta_control)^2
+    from the surface heights every dx. In linear theory E is constant and KE = PE.
+
+    Returns ``t`` (s since the packet started), ``energy`` (E(t) / E_lin), ``pe_over_ke``,
+    ``decay_per_wavelength`` (the height lost per wavelength travelled at the group velocity:
+    1 - exp(s / 2), s the least-squares slope of log E against c_g t / L over t >= 1 period;
+    ``error`` the same), ``initial_energy`` (E over the first period), and the cost."""
+    dx = depth / 10 if dx is None else dx
+    check_range("amplitude", amplitude, 0, 0.1 * depth, lo_open=True)
+    lam = theory.wavelength(period, depth)
+    check_range("sigma", sigma, 0.5 * lam, None)
+    check_range("x0", x0, 3 * sigma, length - lam - 3 * sigma)
+    check_range("duration", duration, 2 * period, None)
+    k = 2 * math.pi / lam
+    w = 2 * math.pi / period
+    cg = theory.group_velocity(period, depth)
+    span = (0.5 * depth, length - lam - 0.2 * depth)
+    records = []
+    cost = None
+    for a in (0.0, amplitude):
+        sc = scenes.wave_machine(dim=2, dx=dx, depth=depth, length=length, motion="commanded",
+                                 period=period, absorber=True, absorber_length=lam, probes=(),
+                                 physics=physics, scheme=scheme)
+        sim, t0, n0 = _start(sc)
+        sim.advance(settle)
+        if a > 0:
+            st = sim.state
+            xs, zb = st.x[:, 0], st.x[:, -1] - sc.tank_lo[-1]
+            A = a * np.exp(-((xs - x0) / sigma) ** 2)
+            sh = math.sinh(k * depth)
+            c_, s_ = np.cos(k * xs), np.sin(k * xs)
+            zeta = A * np.sinh(k * zb) / sh * c_
+            x = st.x.copy()
+            x[:, 0] -= A * np.cosh(k * zb) / sh * s_
+            x[:, -1] += zeta
+            rho0, g = sc.physics.rho0, sc.physics.g
+            p = st.p - rho0 * g * zeta + rho0 * g * A * c_ * np.cosh(k * zb) / math.cosh(k * depth)
+            sim.set_fluid(x, p)
+            v = np.zeros_like(st.v)
+            v[:, 0] = A * w * np.cosh(k * zb) / sh * c_
+            v[:, -1] = A * w * np.sinh(k * zb) / sh * s_
+            sim.set_velocity(v)
+        rec = []
+        tt = 0.0
+        while tt <= duration + 1e-9:
+            ke, heights, edges = _packet_energies(sim, span, 2 * dx)
+            rec.append((tt, ke, heights))
+            sim.advance(period / 20)
+            tt += period / 20
+        records.append(rec)
+        cost = _cost(sim, t0, n0)
+    (ctrl, pack) = records
+    t = np.array([r[0] for r in pack])
+    ke = np.array([r[1] for r in pack]) - np.array([r[1] for r in ctrl])
+    eta = np.array([r[2] for r in pack]) - np.array([r[2] for r in ctrl])
+    ph = sc.physics
+    pe = 0.5 * ph.rho0 * ph.g * np.sum(eta * eta, axis=1) * dx * sc.width
+    e_lin = 0.5 * ph.rho0 * ph.g * amplitude ** 2 * sigma * math.sqrt(math.pi / 2) * sc.width
+    energy = (ke + pe) / e_lin
+    # one-period running means (KE and PE trade at twice the wave frequency where the packet
+    # is not a pure progressive wave)
+    n = 20
+    kern = np.ones(n) / n
+    e_s = np.convolve(energy, kern, mode="valid")
+    t_s = np.convolve(t, kern, mode="valid")
+    keep = t_s >= period
+    slope = np.polyfit(cg * t_s[keep] / lam, np.log(e_s[keep]), 1)[0]
+    decay = 1.0 - math.exp(0.5 * slope)
+    return {"t": t, "energy": energy, "pe_over_ke": pe / np.maximum(ke, 1e-30),
+            "decay_per_wavelength": decay, "error": decay, "initial_energy": float(e_s[0]),
+            "value": float(e_s[-1]), "reference": 1.0, "travelled_wavelengths":
+            float(cg * duration / lam), **cost}
+
+
 CASES = {"piston": lambda **k: biesel("piston", **k), "flap": lambda **k: biesel("flap", **k),
          "standing_wave": standing_wave, "dam_break": dam_break, "hydrostatic": hydrostatic}
 
