@@ -8,7 +8,7 @@ mean velocities and the surface heights) -- the height lost per wavelength trave
 
 Cases (T = 1 s, d = 0.3 m, a = 0.015 m, sigma = 2 m, 20 m flume, 8 s; the fast preset unless
 said): ``fast``, ``settle5`` (5 s of settling before the packet instead of 2), ``alpha002``
-(alpha 0.002), ``d20`` (dx = d/20). Prints and appends to wave_packet.md: the decay per
+(alpha 0.002), ``d20`` (dx = d/20), ``c10`` (c0 = 10 sqrt(g d)). Prints and appends to wave_packet.md: the decay per
 wavelength, E over the first period and at the end (over linear theory's), and E / E_lin and
 the median PE / KE per second.
 """
@@ -25,6 +25,7 @@ CASES = {
     "settle5": {"settle": 5.0},
     "alpha002": {"scheme": {"alpha": 0.002}},
     "d20": {"dx": 0.015},
+    "c10": {"scheme": {"c0_factor": 10.0}},
 }
 
 

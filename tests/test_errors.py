@@ -3,7 +3,7 @@ SimulationError with time, step and particle."""
 import numpy as np
 import pytest
 
-from solver import Simulation, SimulationError, scenes
+from solver import Simulation, SimulationError, scenes, validation
 from solver.motion import Commanded
 
 
@@ -35,6 +35,11 @@ from solver.motion import Commanded
     (scenes.hydrostatic_tank, {"physics": {"alpha": 0.1}}, "alpha"),
     (scenes.hydrostatic_tank, {"scheme": {"rho0": 1.0}}, "rho0"),
     (scenes.hydrostatic_tank, {"physics": {"rho0": -1.0}}, "rho0"),
+    # validation cases check their settings before building a scene
+    (validation.wave_packet, {"amplitude": 0.0}, "amplitude"),
+    (validation.wave_packet, {"sigma": 0.1}, "sigma"),
+    (validation.wave_packet, {"x0": 1.0}, "x0"),
+    (validation.wave_packet, {"duration": 0.5}, "duration"),
 ])
 def test_bad_parameters(builder, kw, name):
     with pytest.raises(ValueError, match=name):
