@@ -311,32 +311,37 @@ def _packet_energies(sim, x_span, cell):
     return 0.5 * sim.mass * float(np.sum(mv2 / cnt)), sim.surface_heights(edges), edges
 
 
-def wave_packet(period=1.0, amplitude=0.015, depth=0.3, dx=None, sigma=1.5, x0=5.0,
-                length=16.0, duration=6.0, settle=2.0, physics=None, scheme=None):
+def wave_packet(period=1.0, amplitude=0.015, depth=0.3, dx=None, sigma=2.0, x0=7.0,
+                length=20.0, duration=8.0, settle=2.0, physics=None, scheme=None):
     """How fast a free wave loses its energy, without a paddle and without reading a gauge's
     height: a Gaussian packet of linear progressive waves, eta = a exp(-((x - x0)/sigma)^2)
     cos k x at t = 0 (the particles moved by linear theory's displacement, given its velocity
     and the pressure of the raised surface), travelling toward +x in a flume still along its
     whole length (the wall at x = 0 does not move; an absorbing zone over the last
-    wavelength, which the packet does not reach within ``duration``). A control run without the
-    packet (same scene, same settle) is subtracted: E(t) = KE + PE of the packet over linear
-    theory's E = rho g a^2 sigma sqrt(pi/2) / 2 per metre of span, KE from the 2 dx cells'
-    mean velocities (particle-scale motion left out), PE = rho g / 2 int (eta - eta_control)^2
-    from the surface heights every dx. In linear theory E is constant and KE = PE.
+    wavelength, which the packet's 2 sigma does not reach within ``duration`` at the group
+    velocity: x0 in [2 sigma, length - L - 2 sigma - c_g duration]). A control run without the
+    packet (same scene, same settle) is subtracted energy from energy: E(t) = KE + PE of the
+    packet run less the control's, over linear theory's E = rho g a^2 sigma sqrt(pi/2) / 2 per
+    metre of span; KE from the 2 dx cells' mean velocities (particle-scale motion left out), PE
+    = rho g / 2 int (eta - eta_settled)^2 from the surface heights every dx, eta_settled the
+    surface before the packet (the same in both runs). In linear theory E is constant and
+    KE = PE.
 
     Returns ``t`` (s since the packet started), ``energy`` (E(t) / E_lin), ``pe_over_ke``,
+    ``control_energy`` (the control run's KE + PE over E_lin: the noise subtracted),
     ``decay_per_wavelength`` (the height lost per wavelength travelled at the group velocity:
-    1 - exp(s / 2), s the least-squares slope of log E against c_g t / L over t >= 1 period;
-    ``error`` the same), ``initial_energy`` (E over the first period), and the cost."""
+    1 - exp(s / 2), s the least-squares slope of log E against c_g t / L, one-period running
+    means centred at t >= 1 period; ``error`` the same), ``energy_at_start`` (E at t = 0),
+    ``initial_energy`` (E over the first period), and the cost."""
     dx = depth / 10 if dx is None else dx
     check_range("amplitude", amplitude, 0, 0.1 * depth, lo_open=True)
     lam = theory.wavelength(period, depth)
-    check_range("sigma", sigma, 0.5 * lam, None)
-    check_range("x0", x0, 3 * sigma, length - lam - 3 * sigma)
-    check_range("duration", duration, 2 * period, None)
+    check_range("sigma", sigma, lam, None)      # k sigma >= 2 pi: the modulated wave is near
+    check_range("duration", duration, 2 * period, None)   # a linear solution (~1 % off)
+    cg = theory.group_velocity(period, depth)
+    check_range("x0", x0, 2 * sigma, length - lam - 2 * sigma - cg * duration)
     k = 2 * math.pi / lam
     w = 2 * math.pi / period
-    cg = theory.group_velocity(period, depth)
     span = (0.5 * depth, length - lam - 0.2 * depth)
     records = []
     cost = None
@@ -363,21 +368,27 @@ def wave_packet(period=1.0, amplitude=0.015, depth=0.3, dx=None, sigma=1.5, x0=5
             v[:, 0] = A * w * np.cosh(k * zb) / sh * c_
             v[:, -1] = A * w * np.sinh(k * zb) / sh * s_
             sim.set_velocity(v)
+        if a == 0.0:
+            settled = sim.surface_heights(np.arange(span[0], span[1] + 1e-9, dx))
         rec = []
-        tt = 0.0
-        while tt <= duration + 1e-9:
+        n_samples = int(round(duration / (period / 20)))
+        for i in range(n_samples + 1):
             ke, heights, edges = _packet_energies(sim, span, 2 * dx)
-            rec.append((tt, ke, heights))
-            sim.advance(period / 20)
-            tt += period / 20
+            rec.append((i * period / 20, ke, heights))
+            if i < n_samples:
+                sim.advance(period / 20)
         records.append(rec)
         cost = _cost(sim, t0, n0)
     (ctrl, pack) = records
     t = np.array([r[0] for r in pack])
-    ke = np.array([r[1] for r in pack]) - np.array([r[1] for r in ctrl])
-    eta = np.array([r[2] for r in pack]) - np.array([r[2] for r in ctrl])
     ph = sc.physics
-    pe = 0.5 * ph.rho0 * ph.g * np.sum(eta * eta, axis=1) * dx * sc.width
+
+    def pe_of(rec):
+        eta = np.array([r[2] for r in rec]) - settled
+        return 0.5 * ph.rho0 * ph.g * np.sum(eta * eta, axis=1) * dx * sc.width
+    ke_c, pe_c = np.array([r[1] for r in ctrl]), pe_of(ctrl)
+    ke = np.array([r[1] for r in pack]) - ke_c
+    pe = pe_of(pack) - pe_c
     e_lin = 0.5 * ph.rho0 * ph.g * amplitude ** 2 * sigma * math.sqrt(math.pi / 2) * sc.width
     energy = (ke + pe) / e_lin
     # one-period running means (KE and PE trade at twice the wave frequency where the packet
@@ -390,6 +401,7 @@ def wave_packet(period=1.0, amplitude=0.015, depth=0.3, dx=None, sigma=1.5, x0=5
     slope = np.polyfit(cg * t_s[keep] / lam, np.log(e_s[keep]), 1)[0]
     decay = 1.0 - math.exp(0.5 * slope)
     return {"t": t, "energy": energy, "pe_over_ke": pe / np.maximum(ke, 1e-30),
+            "control_energy": (ke_c + pe_c) / e_lin, "energy_at_start": float(energy[0]),
             "decay_per_wavelength": decay, "error": decay, "initial_energy": float(e_s[0]),
             "value": float(e_s[-1]), "reference": 1.0, "travelled_wavelengths":
             float(cg * duration / lam), **cost}
