@@ -54,22 +54,12 @@ def stroke_for_height(paddle, height, period, depth, g=G):
 def _evanescent_wavenumbers(period, depth, n, g=G):
     """The first ``n`` roots mu of w^2 = -g mu tan(mu d), one in each ((j - 1/2) pi, j pi)/d:
     the evanescent modes cos mu (z + d) e^(-mu x) of linear wavemaker theory."""
+    from scipy.optimize import brentq
     w2 = (2 * math.pi / period) ** 2
-    out = []
-    for j in range(1, n + 1):
-        lo, hi = (j - 0.5) * math.pi / depth, j * math.pi / depth
-        f = lambda m: w2 + g * m * math.tan(m * depth)
-        a, b = lo + 1e-12 / depth, hi - 1e-12 / depth      # f(a) < 0 < f(b)
-        for _ in range(200):
-            c = 0.5 * (a + b)
-            if f(c) < 0:
-                a = c
-            else:
-                b = c
-            if b - a < 1e-15 * hi:
-                break
-        out.append(0.5 * (a + b))
-    return out
+    f = lambda m: w2 + g * m * math.tan(m * depth)
+    eps = 1e-12 / depth                                  # f < 0 just above lo, > 0 below hi
+    return [brentq(f, (j - 0.5) * math.pi / depth + eps, j * math.pi / depth - eps, xtol=1e-14)
+            for j in range(1, n + 1)]
 
 
 def wavemaker_near_field(paddle, period, depth, x, stroke=1.0, n_modes=60, g=G):
@@ -132,13 +122,8 @@ def compressible_biesel_ratio(paddle, period, depth, c, g=G):
         raise ValueError(f"no progressive mode found near the incompressible k = {k0:.4g} 1/m "
                          f"for c = {c!r} m/s: the sound speed must be well above sqrt(g d) = "
                          f"{math.sqrt(g * depth):.3g} m/s")
-    for _ in range(200):
-        mid = 0.5 * (a + b)
-        if surface(mid) < 0:
-            a = mid
-        else:
-            b = mid
-    m = 0.5 * (a + b)
+    from scipy.optimize import brentq
+    m = brentq(surface, a, b, xtol=1e-14)
     k = math.sqrt(m * m - beta * beta + w * w / (c * c))
     f, _ = _paddle_shape(paddle, depth)
     zq, wq = np.polynomial.legendre.leggauss(200)
