@@ -15,7 +15,7 @@ gauge's own spatial average costs), ``delta003`` (delta 0.03), ``cfl02`` (cfl 0.
 integration), ``support35`` / ``support28`` (kernel support 3.5 / 2.8 dx instead of 3: more / fewer
 neighbours), ``still`` (H = 0.001 d: the same scene and window without a wave to speak of;
 its kinetic-energy columns times (0.001 / 0.1)^2 are the still water's share of the base
-case's). Each runs a flume of 3 d + 5 wavelengths with an absorbing zone over the
+case's), ``T15`` / ``flap_T15`` (T = 1.5 s, kd = 0.80: the long end of issue 11's kd range). Each runs a flume of 3 d + 5 wavelengths with an absorbing zone over the
 last (its reflection returns after the window) and measures over 4 periods from the time the
 front has passed the last gauge plus 2 periods.
 
@@ -58,6 +58,8 @@ CASES = {
     "support35": {"support": 3.5},
     "support28": {"support": 2.8},
     "still": {"hod": 0.001},
+    "T15": {"period": 1.5},
+    "flap_T15": {"paddle": "flap", "period": 1.5},
 }
 
 

@@ -28,7 +28,14 @@ wall half-space ``u > 0`` beyond the plane, ``r_n = s + u`` and ``r = |x_i - x'|
 
 and the wall terms added to particle i are
 
-* continuity:  ``drho_i += -rho_i Lam(s) (v_i - v_w).n``
+* continuity:  ``drho_i += -2 rho_i Lam(s) (v_i - v_w).n`` -- the mirror's velocity is the
+  particle's reflected in the moving wall, ``v_i - v_ghost = 2 ((v_i - v_w).n) n``, the same
+  mirror as the pressure's ``p_ghost = p_i`` (hence the same factor 2 as ``2 p_i`` below).
+  Then the pressure terms conserve energy: ``m a_i.(v_i - v_w) + m p_i / rho_i^2 drho_i = 0``,
+  and the fluid gains exactly the work the wall does (tests/unit/test_wall_energy.py). With
+  the wall's own velocity as the mirror's (factor 1, before session 13) that sum was
+  ``m p_i / rho_i Lam (v_i - v_w).n``: the walls made and destroyed energy, and a paddle's
+  wave came out ~4 % low three depths out (docs/results.md, "Energy-consistent walls").
 * pressure:    ``a_i += (2 p_i / rho_i Lam(s) + G.n Psi(s)) n + Psit(s) (G - (G.n) n)``,
   where p_i carries at most the tension of a 2 % density deficit (``eos.tension_floor``:
   unbounded tension glued a 3-D dam-break splash to a side wall, where its density fell to
@@ -39,8 +46,12 @@ and the wall terms added to particle i are
 * art. visc.:  ``a_i += -alpha c0 h^2 w Theta(s) n`` for ``w = 2 (v_i - v_w).n < 0`` (approaching)
 * summation:   ``rho_i += rho0 Gam(s)``
 
-Where two planes meet (a floor corner) their half-spaces overlap in a quadrant that is counted
-twice; this makes the corner slightly stiffer, within one support radius of the corner.
+Where two planes meet (a floor corner) their half-spaces overlap in a quadrant Q that is counted
+twice; ``corner_terms`` subtracts it once from the pressure and the missing volume, and from
+the continuity term the part that keeps the corner energy-consistent: the pressure force Q
+leaves, ``-(2 p_i / rho_i) int_Q F r dV``, does work on v_i - v_w, so the continuity term
+loses ``-2 rho_i int_Q F (v_i - v_w).r dV`` (for two orthogonal static walls this leaves Q
+with no continuity term at all).
 """
 import math
 from collections import namedtuple
@@ -183,13 +194,18 @@ def collide_one(x, v, i, planes, dim, s_min, c_r, mass):
     """Safety net for particle i: push it back to ``s_min`` from any plane it came closer to
     and reflect its normal velocity *relative to the wall* with restitution ``c_r`` (the
     paper's section 5.3, made momentum-transferring). Returns (collisions, work the walls did
-    through the impulses, J)."""
+    through the impulses (J), the sum of the normal velocity changes (m/s), the sum of the
+    distances pushed back (m)): the last two let the continuity term see the motion the
+    particle made relative to the wall over the step (``wcsph.kick_drift``)."""
     n_hit = 0
     work = 0.0
+    dv_sum = 0.0
+    ds_sum = 0.0
     for k in range(planes.shape[0]):
         s = signed_distance(planes, k, x[i], dim)
         if s < s_min:
             n_hit += 1
+            ds_sum += s_min - s
             for d in range(dim):
                 x[i, d] += (s_min - s) * planes[k, N0 + d]
             vw = wall_velocity(planes, k, x[i], dim)
@@ -198,28 +214,33 @@ def collide_one(x, v, i, planes, dim, s_min, c_r, mass):
                 vn += (v[i, d] - vw[d]) * planes[k, N0 + d]
             if vn < 0.0:
                 dvn = -(1.0 + c_r) * vn
+                dv_sum += dvn
                 w = 0.0
                 for d in range(dim):
                     v[i, d] += dvn * planes[k, N0 + d]
                     w += dvn * planes[k, N0 + d] * vw[d]
                 work += mass * w
-    return n_hit, work
+    return n_hit, work, dv_sum, ds_sum
 
 
 @njit(cache=True, inline="always")
 def _ghost_sum(sign, r0, r1, r2, dv, kernel, H, kc, vi0, vi1, vi2, w0, w1, w2, rho_i, p_i,
                G0, G1, G2, acc):
     """Add ``sign`` times one ghost point's contribution (separation r = x_i - x_ghost, pressure
-    p_i + rho_i G.r) to acc = [drho, a0, a1, a2, gamma]."""
+    p_i + rho_i G.r, the reflected mirror's velocity difference 2 (v_i - w)) to acc = [drho,
+    a0, a1, a2, gamma]."""
     g_pn = G0 * r0 + G1 * r1 + G2 * r2
     rr = r0 * r0 + r1 * r1 + r2 * r2
     if rr >= H * H:
         return
     r = math.sqrt(rr)
     f = kernel_f(kernel, r, H, kc)
-    vr = (vi0 - w0) * r0 + (vi1 - w1) * r1 + (vi2 - w2) * r2
-    acc[0] -= sign * rho_i * dv * f * vr
-    coef = sign * dv * (2.0 * p_i + rho_i * g_pn) / rho_i * f
+    p_c = 0.0
+    if p_i >= 0.0:          # as in plane_terms: no wall terms under tension
+        vr = (vi0 - w0) * r0 + (vi1 - w1) * r1 + (vi2 - w2) * r2
+        acc[0] -= 2.0 * sign * rho_i * dv * f * vr
+        p_c = p_i
+    coef = sign * dv * (2.0 * p_c + rho_i * g_pn) / rho_i * f
     acc[1] += coef * r0
     acc[2] += coef * r1
     acc[3] += coef * r2
@@ -377,10 +398,14 @@ def plane_terms(walls, kern, xi, vi0, vi1, vi2, rho_i, pr2_i, p_i, g, visc, dim)
         # 2-D planes carry a zero third normal component, so 3-term dots are exact
         vn = (vi0 - w0) * n0 + (vi1 - w1) * n1 + (vi2 - w2) * n2
         lam = table_lookup(tabs, LAM, s, H)
-        dr -= rho_i * lam * vn
         # G = (a_w.n) n - g: the ghost region's hydrostatic pressure gradient
         G_n = wall_accel_n(planes, kp, xi, dim) + g * planes[kp, N0 + zi]
-        an = 2.0 * pr2_i * rho_i * lam + G_n * table_lookup(tabs, PSI, s, H)
+        an = G_n * table_lookup(tabs, PSI, s, H)
+        if p_i >= 0.0:
+            # a wall holds no fluid in tension: under it neither term acts (the fluid may
+            # leave the wall), so the pair stays energy-consistent
+            dr -= 2.0 * rho_i * lam * vn
+            an += 2.0 * pr2_i * rho_i * lam
         if vn < 0.0:
             an -= visc * vn * table_lookup(tabs, THETA, s, H)
         # tangential part of G is that of -g: g e_z - (g n_z) n

@@ -22,7 +22,8 @@ r_ij = x_i - x_j, v_ij = v_i - v_j, grad_i W_ij = -F(r) r_ij, h = H/2):
 * art. visc.   ``Pi_ij = -alpha c0 h mu_ij / rhobar_ij``, ``mu_ij = h v_ij.r_ij / (r^2 + 0.01 h^2)``
   for approaching pairs (Monaghan 1992, eq. 4.2; no beta term)
 * laminar      ``a_i += nu sum_j V_j (v_j - v_i) L(r_ij)`` (Morris et al. 1997)
-* gravity and the plane walls (``solver.walls``).
+* gravity and the plane walls (``solver.walls``: a reflected-velocity mirror, so the wall
+  terms conserve energy; a collided particle's continuity term follows the motion it made).
 
 Time integration: kick-drift-kick leapfrog with the density advanced like a position, from the
 half-step velocity, so the acoustic subsystem (rho, v) is leapfrogged too::
@@ -54,7 +55,7 @@ from ..eos import (EOS, density_from_pressure, floored_pressure, hydrostatic_den
                    tension_floor)
 from ..kernels import kernel_f, kernel_lap, kernel_w
 from ..neighbors import colour_slabs, slab_range
-from ..walls import VISC_EPS, collide_one, plane_terms
+from ..walls import LAM, VISC_EPS, collide_one, plane_terms, table_lookup
 from .base import (N_STATS, S_ABSORBED, S_AMAX, S_BAD, S_IMPULSE_WORK, S_NHIT, S_VMAX,
                    S_WALL_POWER, CompiledCall, SchemeSettings, TimeStep, acoustic_limit,
                    body_force_limit, smallest_limit, viscous_limit)
@@ -67,7 +68,7 @@ WALL_ALPHA_MIN = 0.02   # the walls' artificial viscosity is at least this (damp
 Fluid = namedtuple("Fluid", "x v rho p a drho inv_rho hyd pr2 wall_power")
 # the scheme's constants as the passes read them (SI units)
 Params = namedtuple("Params", "h mass rho0 g c0 gamma eos alpha nu delta wall_alpha p_min "
-                              "c_R s_min riemann_eta riemann_floor")
+                              "c_R s_min lam_smin riemann_eta riemann_floor")
 DISSIPATIONS = ("artificial", "riemann")
 
 
@@ -177,7 +178,7 @@ class WCSPHStep(TimeStep):
         self.params = Params(sc.h, sim.mass, ph.rho0, ph.g, self.c0, settings.gamma, self._eos,
                              settings.alpha, ph.nu, settings.delta,
                              max(settings.alpha, WALL_ALPHA_MIN), p_min, settings.c_R,
-                             sim.s_min,
+                             sim.s_min, table_lookup(sim.walls.tabs, LAM, sim.s_min, sim.H),
                              settings.riemann_eta if settings.dissipation == "riemann" else 0.0,
                              settings.riemann_floor * self.c0)
         self.speed_limit = self.c0
@@ -243,6 +244,7 @@ def kick_drift(fl, x_ref, planes, prm, dt, dim, stats):
     hyd = fl.hyd
     eos, rho0, c0, gamma, g = prm.eos, prm.rho0, prm.c0, prm.gamma, prm.g
     s_min = prm.s_min
+    lam_smin = prm.lam_smin
     c_r = prm.c_R
     mass = prm.mass
     half = 0.5 * dt
@@ -253,10 +255,16 @@ def kick_drift(fl, x_ref, planes, prm, dt, dim, stats):
         for d in range(dim):
             v[i, d] += half * a[i, d]
             x[i, d] += dt * v[i, d]
-        h, w = collide_one(x, v, i, planes, dim, s_min, c_r, mass)
+        h, w, dvn, ds = collide_one(x, v, i, planes, dim, s_min, c_r, mass)
         inv_rho[i] = 1.0 / rho[i]
         hyd[i] = hydrostatic_density_gradient(eos, rho[i], rho0, c0, gamma, g)
-        drho[i] = 0.0
+        # a collided particle: the walls' continuity term will read its rebound velocity,
+        # but over the step it moved (v_rebound - dvn) dt + ds relative to the wall; this
+        # makes the term -2 rho Lam(s_min) times that motion over dt. (With the rebound alone
+        # a particle resting on a wall lost density every step -- a 3-D dam-break front fell
+        # to 0.63 rho0 on the floor; with the approach alone, one caught at a flap's hinge
+        # gained 7 %.)
+        drho[i] = 2.0 * rho[i] * lam_smin * (dvn - ds / dt) if fl.p[i] >= 0.0 else 0.0
         n_hit += h
         work += w
         d2 = 0.0
@@ -276,6 +284,7 @@ def continuity_pass(fl, nb, kern, walls, prm, dim):
     x = fl.x
     v = fl.v
     rho = fl.rho
+    p = fl.p
     inv_rho = fl.inv_rho
     drho_out = fl.drho
     nbr = nb.nbr
@@ -329,7 +338,7 @@ def continuity_pass(fl, nb, kern, walls, prm, dim):
                         dj -= dcoef * diff * f * inv_rho[i]
                     drho_out[j] += dj
                 w_dr, _, _, _, _, _ = plane_terms(walls, kern, x[i], vi0, vi1, vi2, rhoi, 0.0,
-                                                  0.0, g, 0.0, dim)
+                                                  p[i], g, 0.0, dim)
                 drho_out[i] += dr + w_dr
 
 
