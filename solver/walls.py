@@ -228,7 +228,8 @@ def _ghost_sum(sign, r0, r1, r2, dv, kernel, H, kc, vi0, vi1, vi2, w0, w1, w2, r
                G0, G1, G2, acc):
     """Add ``sign`` times one ghost point's contribution (separation r = x_i - x_ghost, pressure
     p_i + rho_i G.r, the reflected mirror's velocity difference 2 (v_i - w)) to acc = [drho,
-    a0, a1, a2, gamma]."""
+    a0, a1, a2, gamma, power per unit mass]: the ghost's force does the work a.w on the walls'
+    ledger, so that the fluid's energy changes by what the ledger records."""
     g_pn = G0 * r0 + G1 * r1 + G2 * r2
     rr = r0 * r0 + r1 * r1 + r2 * r2
     if rr >= H * H:
@@ -245,6 +246,7 @@ def _ghost_sum(sign, r0, r1, r2, dv, kernel, H, kc, vi0, vi1, vi2, w0, w1, w2, r
     acc[2] += coef * r1
     acc[3] += coef * r2
     acc[4] += sign * dv * kernel_w(kernel, r, H, kc)
+    acc[5] += coef * (r0 * w0 + r1 * w1 + r2 * w2)
 
 
 @njit(cache=True, inline="always")
@@ -263,9 +265,9 @@ def corner_terms(planes, near, n_near, x, dim, H, dx, kernel, kc, g, vi0, vi1, v
     region's mirror lattice (ghosts at r = sum_k (s_k + (m_k + 1/2) dx) n_k, discrete along a
     3-D edge too) is subtracted once, and where three planes meet the region beyond all three
     is added back. ``near`` holds the indices of the n_near planes within H.
-    acc = [drho, a0, a1, a2, gamma] receives the corrections."""
+    acc = [drho, a0, a1, a2, gamma, power] receives the corrections."""
     zi = dim - 1
-    for q in range(5):
+    for q in range(6):
         acc[q] = 0.0
     M = int(H / dx) + 1
     s = np.zeros(n_near)
@@ -421,7 +423,7 @@ def plane_terms(walls, kern, xi, vi0, vi1, vi2, rho_i, pr2_i, p_i, g, visc, dim)
         pw += an * (n0 * w0 + n1 * w1 + n2 * w2)
         gam += table_lookup(tabs, GAM, s, H)
     if n_near >= 2:
-        acc = np.zeros(5)
+        acc = np.zeros(6)
         near = _near_planes(planes, xi, dim, H)
         corner_terms(planes, near, near.shape[0], xi, dim, H, walls.dx, kern.kind, kern.c, g,
                      vi0, vi1, vi2, rho_i, p_i, acc)
@@ -430,6 +432,7 @@ def plane_terms(walls, kern, xi, vi0, vi1, vi2, rho_i, pr2_i, p_i, g, visc, dim)
         ay += acc[2]
         az += acc[3]
         gam += acc[4]
+        pw += acc[5]
     return dr, ax, ay, az, pw, gam
 
 

@@ -52,3 +52,28 @@ def test_wall_holds_no_tension(sim):
     dr, ax, ay, az, _, _ = plane_terms(sim.walls, sim.kernel, xi, 0.02, -0.3, 0.0, rho,
                                        -p / rho ** 2, -p, 0.0, 0.0, 2)
     assert dr > 0.0 and ay > 0.0
+
+
+@pytest.mark.parametrize("where", ["face", "corner"])
+def test_a_moving_wall_does_the_work_its_ledger_records(sim, where):
+    """A wall moving at w: the fluid's energy changes at a.v + p/rho^2 drho (per unit mass),
+    which must equal the power the wall terms report (the ledger behind ``wall_work`` and the
+    stability check's energy balance), at the face and in its corner with the floor (where
+    the corner's correction force once did unrecorded work: +8 % of the power)."""
+    from solver.walls import V0, Walls
+    planes = sim.walls.planes.copy()
+    lo = sim.scene.tank_lo
+    k = next(k for k in range(planes.shape[0])
+             if planes[k, 3] > 0.5)            # the wall facing +x (normal into the fluid)
+    planes[k, V0] = 0.3                        # moving into the fluid at 0.3 m/s
+    walls = Walls(planes, sim.walls.tabs, sim.walls.dx)
+    dx = sim.scene.dx
+    xi = np.array([lo[0] + 0.8 * dx, lo[1] + (1.2 if where == "corner" else 5.0) * dx, 0.0])
+    rho, p = 1002.0, 1800.0
+    rng = np.random.default_rng(5)
+    for _ in range(5):
+        v = rng.normal(0.0, 0.1, 3)
+        v[2] = 0.0
+        dr, ax, ay, az, pw, _ = plane_terms(walls, sim.kernel, xi, v[0], v[1], 0.0, rho,
+                                            p / rho ** 2, p, 0.0, 0.0, 2)
+        assert ax * v[0] + ay * v[1] + p / rho ** 2 * dr == pytest.approx(pw, rel=1e-9)
