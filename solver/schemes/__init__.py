@@ -12,10 +12,11 @@ from dataclasses import fields
 
 from ..checks import check_keys
 from .base import SchemeSettings, TimeStep
+from .iisph import IISPH
 from .wcsph import WCSPH
 
 # name -> settings class; a dict spec picks one with its "name" key (default "wcsph")
-SCHEMES = {"wcsph": WCSPH}
+SCHEMES = {"wcsph": WCSPH, "iisph": IISPH}
 
 
 def scheme_from(spec, **defaults):
@@ -44,4 +45,4 @@ def scheme_from(spec, **defaults):
     return settings
 
 
-__all__ = ["SCHEMES", "SchemeSettings", "TimeStep", "WCSPH", "scheme_from"]
+__all__ = ["IISPH", "SCHEMES", "SchemeSettings", "TimeStep", "WCSPH", "scheme_from"]
