@@ -146,7 +146,7 @@ def dam_break(dim=2, dx=None, column_width=None, column_height=None, tank_length
         fluid = (FluidBlock((0.0, 0.0, 0.0), (a, aw, b)),)
         hi = (L, W, Ht)
     return Scene("dam_break", dim, dx, (0.0,) * dim, hi, fluid, _box_planes(dim, L, W),
-                 physics_from(physics), scheme_from(scheme, alpha=0.05, delta=0.1, splash_reset=True), depth=None,
+                 physics_from(physics), scheme_from(scheme, alpha=0.05, delta=0.1), depth=None,
                  v_ref=math.sqrt(2 * G * b),
                  meta=dict(column_width=a, column_height=b, tank_length=L, tank_height=Ht))
 
@@ -180,7 +180,7 @@ def double_dam_break(dim=2, dx=None, column_width=None, column_height=None, tank
                  FluidBlock((L - a, W - aw, 0.0), (L, W, b)))
         hi = (L, W, Ht)
     return Scene("double_dam_break", dim, dx, (0.0,) * dim, hi, fluid, _box_planes(dim, L, W),
-                 physics_from(physics), scheme_from(scheme, alpha=0.05, delta=0.1, splash_reset=True), v_ref=math.sqrt(2 * G * b),
+                 physics_from(physics), scheme_from(scheme, alpha=0.05, delta=0.1), v_ref=math.sqrt(2 * G * b),
                  meta=dict(column_width=a, column_height=b, tank_length=L, tank_height=Ht))
 
 

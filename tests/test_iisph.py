@@ -111,34 +111,34 @@ def test_moving_wall_carries_fluid_and_balances_energy():
     near = st.x[:, 0] < xw + 3 * sim.scene.dx
     assert st.v[near, 0].mean() == pytest.approx(U, rel=0.03)
     dE = sim.energy()["total"] - E0
-    assert 0.97 * sim.wall_work <= dE <= 1.02 * sim.wall_work     # measured 0.999
+    assert 0.97 * sim.wall_work <= dE <= 1.02 * sim.wall_work     # measured 0.9988
     assert (st.x[:, 0] > xw).all()
 
 
 def test_standing_wave_period_coarse():
     r = validation.standing_wave(dx=0.05, dim=2, scheme=IISPH)
-    assert r["error"] < 0.03, r                                    # measured 0.25 %
+    assert r["error"] < 0.03, r                                    # measured 0.27 %
 
 
 @pytest.mark.parametrize("paddle", ["piston", "flap"])
 def test_biesel_height_at_d10(paddle):
     """Regular waves (T 1 s, kd 1.37) 3 d from the paddle at d/10: within 5 % of Biesel
-    (measured -1.8 % / -2.5 %; WCSPH's fast preset -3 % / -6 %)."""
+    (measured -2.2 % / -3.5 %; WCSPH's fast preset -3 % / -6 %)."""
     r = validation.biesel(paddle, period=1.0, depth=0.3, dx=0.03, scheme=WAVES)
     assert r["value"] == pytest.approx(r["reference"], rel=0.05), r["error"]
 
 
 def test_dam_break_front_martin_moyce():
-    """The dam-break scenes switch on ``splash_reset`` (without it the front blew up at
-    t = 0.09 s); the surge front is within the WCSPH test's 10 % (measured 5.3 %)."""
-    assert scenes.dam_break(dim=2, scheme=IISPH).scheme.splash_reset
+    """The surge front within the WCSPH test's 10 % (measured 5.3 %; with splash_deficit
+    0.01 instead of 0 the front blew up at t = 0.08 s)."""
     r = validation.dam_break(dim=2, scheme=IISPH, shift=0.175)
     assert r["error"] <= 0.10, r["error"]
 
 
-# the hard cases IISPH passes; the rest fail (docs/results.md, "IISPH"): violently moving
-# walls and splashing impacts, where its solve stops converging
-PASSING_HARD_CASES = ["still_tank_coarse", "very_coarse_flume", "dam_break_3d",
+# the hard cases IISPH passes (8 of 11); dam_break_far_wall gains 5 % energy at the impact
+# (the splash reset), double_dam_break and steep_waves diverge (docs/results.md, "IISPH")
+PASSING_HARD_CASES = ["bang_bang_wall", "wall_starts_instantly", "flap_large_angle",
+                      "still_tank", "still_tank_coarse", "very_coarse_flume", "dam_break_3d",
                       "dam_break_3d_corner_impact"]
 
 
@@ -169,7 +169,7 @@ def test_snapshot_restore_continues_exactly():
 
 @pytest.mark.parametrize("key,value", [("tolerance", 0.1), ("solver", "sor"), ("omega", 0.0),
                                        ("min_iterations", 0), ("body_force", 2.0),
-                                       ("splash_reset", 1), ("visc_speed_factor", 0.5)])
+                                       ("splash_deficit", 1.5), ("visc_speed_factor", 0.5)])
 def test_bad_settings_name_the_parameter(key, value):
     with pytest.raises(ValueError, match=key):
         scheme_from({"name": "iisph", key: value})

@@ -69,7 +69,7 @@ Fluid = namedtuple("Fluid", "x v rho p vs a_np a_p cw d0 diag g_sum f_sum ir2 rh
                             "p_next rho_new pw0 pwc u a_d cg gv")
 CG_DELTA, CG_RES, CG_Z, CG_DIR, CG_KD, CG_MASK, N_CG = 0, 1, 2, 3, 4, 5, 6
 # the scheme's constants as the passes read them (SI units)
-Params = namedtuple("Params", "h mass rho0 g av nu visc_w c_r s_min omega beta splash_reset")
+Params = namedtuple("Params", "h mass rho0 g av nu visc_w c_r s_min omega beta rho_splash")
 SOLVERS = ("cg", "jacobi")
 
 
@@ -101,13 +101,14 @@ class IISPH(SchemeSettings):
         stabilised ISPH of Asai et al. 2012).
     body_force : float
         C of the body-force limit dt <= C sqrt(h / max(|a|_max, g)) (0.05-1; WCSPH's is 0.25).
-    splash_reset : bool
-        Where the solve leaves a particle without pressure, forget its expansion (its density
-        back to rho0, so it resists as soon as it is compressed again). Needed for violent
-        flows: without it a 2-D dam break's front, thinned to 0.8 rho0 by the continuity sum,
-        was compressed back unresisted and blew up at t = 0.09 s. Harmful for waves: the
-        surface particles' resets cost a piston wave 7 % of its height per wavelength instead
-        of 4 %. Default False; the dam-break scenes switch it on.
+    splash_deficit : float
+        A particle the solve leaves without pressure whose density has fallen more than this
+        fraction below rho0 (a splash, a spreading front: the spray of
+        ``Simulation.spray_fraction``) forgets its expansion -- its density is rho0 again, so it
+        resists as soon as it is compressed (0-1; default 0.05). Without it (1) a 2-D dam
+        break's front, thinned to 0.8 rho0 by the continuity sum, was compressed back
+        unresisted and blew up at t = 0.09 s; resetting every particle without pressure (0)
+        cost a piston wave 7 % of its height per wavelength instead of 4 %.
     cfl : float
         Courant number of the flow's limit dt <= cfl h / v_max (the shared field; 0.4).
     """
@@ -120,7 +121,7 @@ class IISPH(SchemeSettings):
     omega: float = 0.5
     density_relaxation: float = 1.0
     body_force: float = BODY_FORCE_FACTOR
-    splash_reset: bool = False
+    splash_deficit: float = 0.0
 
     name = "iisph"
 
@@ -138,8 +139,7 @@ class IISPH(SchemeSettings):
         check_range("omega", self.omega, 0, 1, lo_open=True)
         check_range("density_relaxation", self.density_relaxation, 0, 1)
         check_range("body_force", self.body_force, 0.05, 1)
-        if not isinstance(self.splash_reset, bool):
-            raise ValueError(f"splash_reset must be True or False, got {self.splash_reset!r}")
+        check_range("splash_deficit", self.splash_deficit, 0, 1)
 
     def create(self, sim):
         return IISPHStep(self, sim)
@@ -170,7 +170,8 @@ class IISPHStep(TimeStep):
                              2.0 * settings.alpha * c_visc * sc.h, ph.nu,
                              max(settings.alpha, WALL_ALPHA_MIN) * c_visc * sc.h * sc.h * 2.0,
                              settings.c_R, sim.s_min, settings.omega,
-                             settings.density_relaxation, settings.splash_reset)
+                             settings.density_relaxation,
+                             (1.0 - settings.splash_deficit) * ph.rho0)
         sa = sim.scheme_arrays()
         z = lambda *s: np.zeros(s)   # noqa: E731
         self._fluid = Fluid(sa.x, sa.v, sa.rho, sa.p, z(n, dim), z(n, dim), z(n, dim), z(n, dim),
@@ -736,12 +737,9 @@ def advance_pass(fl, x_ref, planes, dom, prm, dt, dim, stats):
     d2max = 0.0
     bad = n
     for i in prange(n):
-        # splash_reset: no memory of expansion where the solve left no pressure (a splash, a
-        # spreading front), so such a particle resists as soon as it is compressed
-        if prm.splash_reset and p[i] <= 0.0:
-            rho[i] = max(fl.rho_new[i], rho0)
-        else:
-            rho[i] = fl.rho_new[i]
+        # splash_deficit: a spread particle without pressure forgets its expansion
+        r_new = fl.rho_new[i]
+        rho[i] = rho0 if (p[i] <= 0.0 and r_new < prm.rho_splash) else r_new
         s_a = 0.0
         for d in range(dim):
             ad = a_np[i, d] + a_p[i, d]
