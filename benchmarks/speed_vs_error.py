@@ -2,7 +2,8 @@
 base configuration: resolution (3 levels of dx), sound speed (c0 / v_ref = 5, 10, 20), kernel
 (Wendland vs the paper's Mueller set), equation of state (Tait vs the paper's linear form),
 density diffusion (delta-SPH on/off), laminar viscosity (off; water's 1e-6 m^2/s), the absorbing zone (on; off; off with a tank long
-enough that the reflection misses the measurement), and 2-D vs 3-D where it applies.
+enough that the reflection misses the measurement), 2-D vs 3-D where it applies, and the
+IISPH scheme (the large step) at the base and the coarse spacing.
 
     python benchmarks/speed_vs_error.py [--quick] [--out benchmarks/results]
 
@@ -56,6 +57,14 @@ def configs(quick):
                                                               "long_tank": True}))
             if case in ("dam_break", "hydrostatic", "standing_wave"):
                 out.append((case, "3-D", {"dx": dx_levels[case][0], "dim": 3}))
+            # the large-time-step scheme at the base and the coarse spacing (solver.schemes.iisph;
+            # benchmarks/iisph_front.py compares it case by case)
+            iisph = {"name": "iisph"}
+            if case in ("piston", "flap"):     # the fast preset's dissipation
+                iisph = {"name": "iisph", "alpha": FAST_SCHEME["alpha"],
+                         "visc_speed_factor": FAST_SCHEME["c0_factor"]}
+            for dx in (b, dx_levels[case][0]):
+                out.append((case, f"IISPH dx={dx:.4g}", {"dx": dx, "scheme": iisph}))
     return out
 
 
