@@ -77,6 +77,19 @@ def test_still_tank_stays_still_and_hydrostatic(solver):
     assert sim.scheme.unconverged_steps == 0
 
 
+def test_jacobi_default_relaxation_converges_in_3d():
+    """Jacobi converges for omega < 2 / lambda_max(D^-1 K): ~0.61 in 2-D but ~0.41 in 3-D,
+    where Ihmsen et al.'s 0.5 diverged (a still tank at t = 0.28 s); the default is 0.3 in
+    3-D."""
+    sim = Simulation(scenes.hydrostatic_tank(dim=3, dx=0.04, depth=0.2, length=0.28, width=0.2,
+                                             scheme=dict(IISPH, solver="jacobi",
+                                                         max_iterations=500)))
+    assert sim.scheme.params.omega == 0.3
+    sim.advance(0.5)
+    assert np.sqrt((sim.state.v ** 2).sum(axis=1)).max() < 0.02 * math.sqrt(G * 0.2)
+    assert sim.scheme.unconverged_steps == 0
+
+
 def test_cg_and_jacobi_find_the_same_pressure():
     """The two solvers of one step, both run to a tight tolerance, agree."""
     out = []
@@ -129,21 +142,15 @@ def test_biesel_height_at_d10(paddle):
 
 
 def test_dam_break_front_martin_moyce():
-    """The surge front within the WCSPH test's 10 % (measured 5.3 %; with splash_deficit
-    0.01 instead of 0 the front blew up at t = 0.08 s)."""
+    """The surge front within the WCSPH test's 10 % (measured 5.2 %)."""
     r = validation.dam_break(dim=2, scheme=IISPH, shift=0.175)
     assert r["error"] <= 0.10, r["error"]
 
 
-# the hard cases IISPH passes (8 of 11); dam_break_far_wall gains 5 % energy at the impact
-# (the splash reset), double_dam_break and steep_waves diverge (docs/results.md, "IISPH")
-PASSING_HARD_CASES = ["bang_bang_wall", "wall_starts_instantly", "flap_large_angle",
-                      "still_tank", "still_tank_coarse", "very_coarse_flume", "dam_break_3d",
-                      "dam_break_3d_corner_impact"]
-
-
-@pytest.mark.parametrize("name", PASSING_HARD_CASES)
+@pytest.mark.parametrize("name", sorted(validation.HARD_CASES))
 def test_hard_case(name):
+    """Every hard case passes the WCSPH bounds (before the CG rounds fell back to Jacobi,
+    three diverged where the active set cycled)."""
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", RuntimeWarning)
         r = validation.hard_case(name, scheme=IISPH)
@@ -169,7 +176,7 @@ def test_snapshot_restore_continues_exactly():
 
 @pytest.mark.parametrize("key,value", [("tolerance", 0.1), ("solver", "sor"), ("omega", 0.0),
                                        ("min_iterations", 0), ("body_force", 2.0),
-                                       ("splash_deficit", 1.5), ("visc_speed_factor", 0.5)])
+                                       ("splash_deficit", 1.5), ("cg_rounds", 0), ("visc_speed_factor", 0.5)])
 def test_bad_settings_name_the_parameter(key, value):
     with pytest.raises(ValueError, match=key):
         scheme_from({"name": "iisph", key: value})

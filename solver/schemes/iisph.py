@@ -27,12 +27,15 @@ Equations (i/j: the particle and its neighbour; grad_i W_ij = -F(r) r_ij; docs/p
   ``p -> -dt^2 D(a^p(p))`` is symmetric positive in the weights 1/rho_i^2 (``sum_i m
   a^p(p).a^p(q)`` written twice), so the default ``solver="cg"`` is a conjugate-gradient
   solve on the particles that are compressed or under pressure (Jacobi-preconditioned,
-  warm-started from the last step's p, then floored at 0); ``solver="jacobi"`` is Ihmsen et
-  al.'s relaxed Jacobi, ``p_i <- max(0, p_i + omega e_i / A_ii)``, with their diagonal and
+  warm-started from the last step's p, then floored at 0; after ``cg_rounds`` active-set
+  rounds the solve goes on with Jacobi sweeps, because the rounds can cycle); ``solver=
+  "jacobi"`` is Ihmsen et al.'s relaxed Jacobi, ``p_i <- max(0, p_i + omega e_i / A_ii)``, with their diagonal and
   the walls' part, ``A_ii = dt^2 / rho_i^2 (|sum_j m grad_i W_ij - rho_i^2 c_i|^2 +
   sum_j m^2 |grad_i W_ij|^2)``. Both stop when the mean complementarity residual is below
   ``tolerance`` rho0. (Jacobi's low modes converge at ~2 % a sweep in a 10-particle-deep
   tank: at a 1e-3 stop the hydrostatic pressure lagged by a third, and a still tank sloshed.)
+* a particle the solve leaves without pressure and thinned more than ``splash_deficit`` below
+  rho0 returns to rho0 (a splash forgets its expansion);
 * time integration: symplectic Euler, ``v_n+1 = v* + dt a^p``, ``x_n+1 = x_n + dt v_n+1``,
   then the collision safety net with the walls at t_n+1.
 
@@ -54,6 +57,7 @@ import numpy as np
 from numba import njit, prange
 
 from ..checks import check_choice, check_int, check_range
+from ..eos import TENSION_DEFICIT
 from ..kernels import kernel_f, kernel_lap
 from ..neighbors import colour_slabs, slab_range
 from ..walls import VISC_EPS, collide_one, plane_terms
@@ -69,8 +73,12 @@ Fluid = namedtuple("Fluid", "x v rho p vs a_np a_p cw d0 diag g_sum f_sum ir2 rh
                             "p_next rho_new pw0 pwc u a_d cg gv")
 CG_DELTA, CG_RES, CG_Z, CG_DIR, CG_KD, CG_MASK, N_CG = 0, 1, 2, 3, 4, 5, 6
 # the scheme's constants as the passes read them (SI units)
-Params = namedtuple("Params", "h mass rho0 g av nu visc_w c_r s_min omega beta rho_splash")
+Params = namedtuple("Params", "h mass rho0 g av nu visc_w c_r s_min omega beta rho_splash cg_rounds")
 SOLVERS = ("cg", "jacobi")
+# Jacobi's relaxation by dimension: it converges for omega < 2 / lambda_max(D^-1 K), and
+# lambda_max is ~3.3 in 2-D (omega < 0.61) but ~4.9 in 3-D (omega < 0.41: at 0.5 a 3-D still
+# tank diverged at t = 0.28 s)
+OMEGA_DEFAULT = {2: 0.5, 3: 0.3}
 
 
 @dataclass(frozen=True)
@@ -93,8 +101,12 @@ class IISPH(SchemeSettings):
         Iterations per step, at least / at most (1-1000). A step that reaches
         ``max_iterations`` above the tolerance warns once and is counted in
         ``unconverged_steps``.
-    omega : float
-        Jacobi relaxation (0-1; Ihmsen et al.: 0.5); "jacobi" only.
+    omega : float or None
+        Jacobi relaxation (0-1; Ihmsen et al.: 0.5); None: 0.5 in 2-D, 0.3 in 3-D, where 0.5
+        diverges. Used by "jacobi" and by "cg" after its rounds.
+    cg_rounds : int
+        "cg": active-set rounds of conjugate gradients before the solve goes on with Jacobi
+        sweeps (1-100; default 3).
     density_relaxation : float
         beta, the fraction of the density error rho - rho0 a step removes (0-1): 1 is IISPH's
         density-invariant solve; smaller values mix in the divergence-free one (the
@@ -103,12 +115,12 @@ class IISPH(SchemeSettings):
         C of the body-force limit dt <= C sqrt(h / max(|a|_max, g)) (0.05-1; WCSPH's is 0.25).
     splash_deficit : float
         A particle the solve leaves without pressure whose density has fallen more than this
-        fraction below rho0 (a splash, a spreading front: the spray of
-        ``Simulation.spray_fraction``) forgets its expansion -- its density is rho0 again, so it
-        resists as soon as it is compressed (0-1; default 0.05). Without it (1) a 2-D dam
-        break's front, thinned to 0.8 rho0 by the continuity sum, was compressed back
-        unresisted and blew up at t = 0.09 s; resetting every particle without pressure (0)
-        cost a piston wave 7 % of its height per wavelength instead of 4 %.
+        fraction below rho0 (a splash, a spreading front) forgets its expansion -- its density
+        is rho0 again, so it resists as soon as it is compressed (0-1; default 0.02, the
+        deficit of WCSPH's tension floor). Without it (1) the continuity density of a dam
+        break's spray falls without bound (30 % of the particles more than 5 % below rho0);
+        resetting every pressureless particle (0) cost a piston wave 6.9 % of its height per
+        wavelength instead of 4.3 %.
     cfl : float
         Courant number of the flow's limit dt <= cfl h / v_max (the shared field; 0.4).
     """
@@ -118,10 +130,11 @@ class IISPH(SchemeSettings):
     tolerance: float = 1e-4
     min_iterations: int = 1
     max_iterations: int = 200
-    omega: float = 0.5
+    omega: float = None
+    cg_rounds: int = 3
     density_relaxation: float = 1.0
     body_force: float = BODY_FORCE_FACTOR
-    splash_deficit: float = 0.0
+    splash_deficit: float = TENSION_DEFICIT
 
     name = "iisph"
 
@@ -136,7 +149,9 @@ class IISPH(SchemeSettings):
         if self.max_iterations < self.min_iterations:
             raise ValueError(f"max_iterations must be >= min_iterations={self.min_iterations}, "
                              f"got {self.max_iterations}")
-        check_range("omega", self.omega, 0, 1, lo_open=True)
+        if self.omega is not None:
+            check_range("omega", self.omega, 0, 1, lo_open=True)
+        check_int("cg_rounds", self.cg_rounds, 1, 100)
         check_range("density_relaxation", self.density_relaxation, 0, 1)
         check_range("body_force", self.body_force, 0.05, 1)
         check_range("splash_deficit", self.splash_deficit, 0, 1)
@@ -169,9 +184,11 @@ class IISPHStep(TimeStep):
         self.params = Params(sc.h, sim.mass, ph.rho0, ph.g,
                              2.0 * settings.alpha * c_visc * sc.h, ph.nu,
                              max(settings.alpha, WALL_ALPHA_MIN) * c_visc * sc.h * sc.h * 2.0,
-                             settings.c_R, sim.s_min, settings.omega,
+                             settings.c_R, sim.s_min,
+                             settings.omega if settings.omega is not None
+                             else OMEGA_DEFAULT[dim],
                              settings.density_relaxation,
-                             (1.0 - settings.splash_deficit) * ph.rho0)
+                             (1.0 - settings.splash_deficit) * ph.rho0, settings.cg_rounds)
         sa = sim.scheme_arrays()
         z = lambda *s: np.zeros(s)   # noqa: E731
         self._fluid = Fluid(sa.x, sa.v, sa.rho, sa.p, z(n, dim), z(n, dim), z(n, dim), z(n, dim),
@@ -565,7 +582,7 @@ def jacobi_solve(fl, nb, kern, prm, dt, dim, tol, it_min, it_max):
 
 
 @njit(cache=True, parallel=True)
-def cg_start(fl, prm):
+def cg_start(fl):
     """The active set (compressed or under pressure), delta = 0, the weighted residual
     W e (W = 1/rho^2) on it, z = W e / K_ii, the first direction; returns (res . z, n_active)."""
     p = fl.p
@@ -676,14 +693,25 @@ def cg_solve(fl, nb, kern, prm, dt, dim, tol, it_min, it_max):
     """Conjugate gradients for the pressure correction on the active set (module docstring),
     warm-started from the last step's p, then p floored at 0; repeated with the active set
     of the floored pressure (an active-set method for the complementarity problem: particles
-    that want tension leave it) until the residual of the floored pressure is below tol.
-    Leaves a^p of the accepted pressure in fl.a_p. Returns (CG iterations, residual)."""
+    that want tension leave it) for at most ``prm.cg_rounds`` rounds, then relaxed Jacobi
+    sweeps (which handle the floor particle by particle) until the residual of the floored
+    pressure is below tol. (The rounds alone can cycle: in a dam break at a/10 the set
+    alternated by 350-500 particles a round and the solve stalled at 2.6e-3 whatever the
+    iterations.) Leaves a^p of the accepted pressure in fl.a_p. Returns (iterations,
+    residual)."""
     n = fl.p.shape[0]
     rho0 = prm.rho0
     it = 0
+    rounds = 0
     err = residual(fl, nb, kern, prm, dt, dim)
     while not ((err <= tol and it >= it_min) or it >= it_max):
-        rz, na = cg_start(fl, prm)
+        if rounds >= prm.cg_rounds:
+            accept_jacobi(fl)
+            it += 1
+            err = residual(fl, nb, kern, prm, dt, dim)
+            continue
+        rounds += 1
+        rz, na = cg_start(fl)
         while it < it_max and na > 0 and rz > 0.0:
             zero_operator_inputs(fl, dim)
             gradient_pass(fl.cg[CG_DIR], fl.ir2, fl.cw, fl.gv, fl.a_d, nb, dim)
