@@ -57,9 +57,12 @@ def test_env_ids_and_baselines_from_one_list():
 
 
 def test_scheme_registry():
-    assert schemes.SCHEMES == {"wcsph": schemes.WCSPH}
+    assert schemes.SCHEMES == {"wcsph": schemes.WCSPH, "iisph": schemes.IISPH}
     s = schemes.scheme_from({"name": "wcsph", "alpha": 0.07}, alpha=0.02, delta=0.2)
     assert s.alpha == 0.07 and s.delta == 0.2
+    # a scene's defaults reach another scheme only where it has the field
+    s = schemes.scheme_from({"name": "iisph"}, alpha=0.05, delta=0.1)
+    assert isinstance(s, schemes.IISPH) and s.alpha == 0.05 and not hasattr(s, "delta")
     assert schemes.scheme_from(None, alpha=0.05).alpha == 0.05
     with pytest.raises(ValueError, match="scheme name"):
         schemes.scheme_from({"name": "dfsph"})
