@@ -176,7 +176,8 @@ def test_snapshot_restore_continues_exactly():
 
 @pytest.mark.parametrize("key,value", [("tolerance", 0.1), ("solver", "sor"), ("omega", 0.0),
                                        ("min_iterations", 0), ("body_force", 2.0),
-                                       ("splash_deficit", 1.5), ("cg_rounds", 0), ("visc_speed_factor", 0.5)])
+                                       ("splash_deficit", 1.5), ("cg_rounds", 0),
+                                       ("visc_speed_factor", 0.5)])
 def test_bad_settings_name_the_parameter(key, value):
     with pytest.raises(ValueError, match=key):
         scheme_from({"name": "iisph", key: value})

@@ -29,11 +29,12 @@ Equations (i/j: the particle and its neighbour; grad_i W_ij = -F(r) r_ij; docs/p
   solve on the particles that are compressed or under pressure (Jacobi-preconditioned,
   warm-started from the last step's p, then floored at 0; after ``cg_rounds`` active-set
   rounds the solve goes on with Jacobi sweeps, because the rounds can cycle); ``solver=
-  "jacobi"`` is Ihmsen et al.'s relaxed Jacobi, ``p_i <- max(0, p_i + omega e_i / A_ii)``, with their diagonal and
-  the walls' part, ``A_ii = dt^2 / rho_i^2 (|sum_j m grad_i W_ij - rho_i^2 c_i|^2 +
-  sum_j m^2 |grad_i W_ij|^2)``. Both stop when the mean complementarity residual is below
-  ``tolerance`` rho0. (Jacobi's low modes converge at ~2 % a sweep in a 10-particle-deep
-  tank: at a 1e-3 stop the hydrostatic pressure lagged by a third, and a still tank sloshed.)
+  "jacobi"`` is Ihmsen et al.'s relaxed Jacobi, ``p_i <- max(0, p_i + omega e_i / A_ii)``,
+  with their diagonal and the walls' part,
+  ``A_ii = dt^2 / rho_i^2 (|sum_j m grad_i W_ij - rho_i^2 c_i|^2 + sum_j m^2 |grad_i W_ij|^2)``.
+  Both stop when the mean complementarity residual is below ``tolerance`` rho0. (Jacobi's low
+  modes converge at ~2 % a sweep in a 10-particle-deep tank: at a 1e-3 stop the hydrostatic
+  pressure lagged by a third, and a still tank sloshed.)
 * a particle the solve leaves without pressure and thinned more than ``splash_deficit`` below
   rho0 returns to rho0 (a splash forgets its expansion);
 * time integration: symplectic Euler, ``v_n+1 = v* + dt a^p``, ``x_n+1 = x_n + dt v_n+1``,
@@ -46,7 +47,7 @@ settle (0.3 m/s after 1.5 s).
 
 The time step is the smallest of the flow's limit ``cfl h / v_max``, the body-force limit
 ``body_force sqrt(h / max(|a|_max, g))`` and the viscous limit: ~8x WCSPH's acoustic step at
-the fast preset's c0 = 5 sqrt(g d) (docs/results.md, "IISPH").
+the fast preset's c0 = 5 sqrt(g d) (docs/results.md, "IISPH behind the seam").
 """
 import math
 import warnings
@@ -73,7 +74,8 @@ Fluid = namedtuple("Fluid", "x v rho p vs a_np a_p cw d0 diag g_sum f_sum ir2 rh
                             "p_next rho_new pw0 pwc u a_d cg gv")
 CG_DELTA, CG_RES, CG_Z, CG_DIR, CG_KD, CG_MASK, N_CG = 0, 1, 2, 3, 4, 5, 6
 # the scheme's constants as the passes read them (SI units)
-Params = namedtuple("Params", "h mass rho0 g av nu visc_w c_r s_min omega beta rho_splash cg_rounds")
+Params = namedtuple("Params", "h mass rho0 g av nu visc_w c_r s_min omega beta rho_splash "
+                               "cg_rounds")
 SOLVERS = ("cg", "jacobi")
 # Jacobi's relaxation by dimension: it converges for omega < 2 / lambda_max(D^-1 K), and
 # lambda_max is ~3.3 in 2-D (omega < 0.61) but ~4.9 in 3-D (omega < 0.41: at 0.5 a 3-D still
@@ -193,7 +195,8 @@ class IISPHStep(TimeStep):
         z = lambda *s: np.zeros(s)   # noqa: E731
         self._fluid = Fluid(sa.x, sa.v, sa.rho, sa.p, z(n, dim), z(n, dim), z(n, dim), z(n, dim),
                             z(n), z(n), z(n, dim), z(n), z(n), z(n), z(n), z(n), z(n), z(n),
-                            z(n, dim), z(n, dim), z(N_CG, n), z(n, 1, dim))   # gv: sized at the first step
+                            z(n, dim), z(n, dim), z(N_CG, n),
+                            z(n, 1, dim))   # gv: sized to the lists at the first step
         self._x_ref = sa.x_ref
         self._sa = sa
         self.iterations = 0
@@ -735,9 +738,10 @@ def cg_solve(fl, nb, kern, prm, dt, dim, tol, it_min, it_max):
 
 @njit(cache=True, parallel=True)
 def advance_pass(fl, x_ref, planes, dom, prm, dt, dim, stats):
-    """rho = the accepted pressure's predicted density, v = v* + dt a^p, the absorbing zone, x += dt v, the collision safety net (walls at
-    t + dt), the step report and the divergence check; returns the largest displacement since
-    the last list build."""
+    """rho = the accepted pressure's predicted density (or rho0 after a splash reset),
+    v = v* + dt a^p, the absorbing zone, x += dt v, the collision safety net (walls at t + dt),
+    the step report and the divergence check; returns the largest displacement since the last
+    list build."""
     x = fl.x
     v = fl.v
     vs = fl.vs
