@@ -27,7 +27,7 @@ def _operator(sim, dt, q):
     fl, prm = sim.scheme._fluid, sim.scheme.params
     fl.cg[I.CG_DIR][:] = q
     fl.cg[I.CG_MASK][:] = 1.0
-    I.zero_operator_inputs(fl, sim.dim)
+    I.zero_accumulators(fl.a_d, fl.rho_pred, sim.dim)
     I.gradient_pass(fl.cg[I.CG_DIR], fl.ir2, fl.cw, fl.gv, fl.a_d, sim.neighbours, sim.dim)
     I.divergence_pass(fl.a_d, fl.gv, fl.rho_pred, sim.neighbours, sim.dim)
     I.cg_operator_finish(fl, dt, sim.dim)

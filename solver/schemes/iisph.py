@@ -412,8 +412,6 @@ def prepare_pass(fl, nb, kern, walls, prm, dt, dim):
     vs = fl.vs
     diag = fl.diag
     ir2 = fl.ir2
-    a_p = fl.a_p
-    rho_pred = fl.rho_pred
     dt2 = dt * dt
     for i in prange(x.shape[0]):
         rhoi = rho[i]
@@ -423,10 +421,8 @@ def prepare_pass(fl, nb, kern, walls, prm, dt, dim):
             vs[i, d] = v[i, d] + dt * a_np[i, d]
             b = g_sum[i, d] - r2 * cw[i, d]      # d(v'_i)/dp_i = -dt b / rho_i^2
             b2 += b * b
-            a_p[i, d] = 0.0
         diag[i] = dt2 / r2 * (b2 + f_sum[i])
         ir2[i] = 1.0 / r2
-        rho_pred[i] = 0.0
 
 
 @njit(cache=True, parallel=True, fastmath=FASTMATH)
@@ -491,14 +487,13 @@ def divergence_pass(u, gv, out, nb, dim):
 
 
 @njit(cache=True, parallel=True)
-def zero_residual_inputs(fl, dim):
-    """a_p = 0 and rho_pred = 0: the accumulators of a residual evaluation."""
-    a_p = fl.a_p
-    rho_pred = fl.rho_pred
-    for i in prange(a_p.shape[0]):
-        rho_pred[i] = 0.0
+def zero_accumulators(vec, scal, dim):
+    """vec = 0 (n x dim) and scal = 0 (n): the accumulators of a gradient pass and a
+    divergence pass."""
+    for i in prange(vec.shape[0]):
+        scal[i] = 0.0
         for d in range(dim):
-            a_p[i, d] = 0.0
+            vec[i, d] = 0.0
 
 
 @njit(cache=True, parallel=True)
@@ -555,7 +550,7 @@ def residual_update(fl, prm, dt, dim):
 def residual(fl, nb, kern, prm, dt, dim):
     """a^p of the current p (fl.a_p), the new density and the residual e (cg[CG_RES]);
     returns the mean complementarity residual over rho0."""
-    zero_residual_inputs(fl, dim)
+    zero_accumulators(fl.a_p, fl.rho_pred, dim)
     gradient_pass(fl.p, fl.ir2, fl.cw, fl.gv, fl.a_p, nb, dim)
     new_velocity(fl, dt, dim)
     divergence_pass(fl.u, fl.gv, fl.rho_pred, nb, dim)
@@ -642,16 +637,6 @@ def cg_operator_finish(fl, dt, dim):
 
 
 @njit(cache=True, parallel=True)
-def zero_operator_inputs(fl, dim):
-    a_d = fl.a_d
-    pairs = fl.rho_pred
-    for i in prange(a_d.shape[0]):
-        pairs[i] = 0.0
-        for d in range(dim):
-            a_d[i, d] = 0.0
-
-
-@njit(cache=True, parallel=True)
 def cg_update(fl, alpha):
     """delta += alpha d, res -= alpha K d, z = res / K_ii; returns (res . z, the mean |e| over
     rho0 of the active set, e = res / W)."""
@@ -716,7 +701,7 @@ def cg_solve(fl, nb, kern, prm, dt, dim, tol, it_min, it_max):
         rounds += 1
         rz, na = cg_start(fl)
         while it < it_max and na > 0 and rz > 0.0:
-            zero_operator_inputs(fl, dim)
+            zero_accumulators(fl.a_d, fl.rho_pred, dim)
             gradient_pass(fl.cg[CG_DIR], fl.ir2, fl.cw, fl.gv, fl.a_d, nb, dim)
             divergence_pass(fl.a_d, fl.gv, fl.rho_pred, nb, dim)
             dkd = cg_operator_finish(fl, dt, dim)
