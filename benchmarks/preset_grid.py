@@ -5,7 +5,11 @@ WaveAbsorb-v0 tank against the laminar boundary layers, and the largest particle
 still d/10 tank (the hard case ``still_tank_coarse``: bound 1 % of sqrt(g d) = 0.017 m/s).
 The preset is the lowest dissipation that keeps the still tank within its bound.
 
-    python benchmarks/preset_grid.py [--only 0.01,0.07[,7] ...] [--name STEM] [--out benchmarks/results]
+    python benchmarks/preset_grid.py [--only 0.01,0.07[,7] ...] [--scheme JSON] [--name STEM]
+                                     [--out benchmarks/results]
+
+``--scheme`` adds settings to every candidate's scheme (e.g.
+``'{"diffusion_correction": "renormalised"}'``).
 
 Each candidate also runs the long record (``validation.wave_height_over_time``: H at 3 m in
 22-28 s over 4-10 s in a 20 m flume), since the first wave train hides a loss that grows with
@@ -14,6 +18,7 @@ preset_grid). About two minutes per candidate on one core.
 """
 import argparse
 import csv
+import json
 import os
 import time
 
@@ -24,10 +29,10 @@ GRID = [(0.05, 0.1), (0.02, 0.1), (0.01, 0.1), (0.02, 0.05), (0.015, 0.07), (0.0
         (0.01, 0.05), (0.02, 0.03)]
 
 
-def evaluate(alpha, delta, c0_factor=5.0):
+def evaluate(alpha, delta, c0_factor=5.0, extra=None):
     from solver import validation
-    sch = {"c0_factor": c0_factor, "cfl": 0.4, "alpha": alpha, "delta": delta}
-    row = {"alpha": alpha, "delta": delta, "c0_factor": c0_factor}
+    sch = {"c0_factor": c0_factor, "cfl": 0.4, "alpha": alpha, "delta": delta, **(extra or {})}
+    row = {"alpha": alpha, "delta": delta, "c0_factor": c0_factor, "scheme_extra": json.dumps(extra or {})}
     t0 = time.perf_counter()
     for paddle in ("piston", "flap"):
         r = validation.wave_decay(paddle=paddle, period=1.0, dx=0.03, scheme=sch)
@@ -52,6 +57,8 @@ def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--only", nargs="*", default=None,
                    help="alpha,delta[,c0_factor] to run (c0_factor default 5)")
+    p.add_argument("--scheme", type=json.loads, default=None,
+                   help="JSON dict of settings added to every candidate's scheme")
     p.add_argument("--name", default="preset_grid", help="output file stem")
     p.add_argument("--out", default=os.path.join(HERE, "results"))
     a = p.parse_args(argv)
@@ -62,7 +69,7 @@ def main(argv=None):
     rows = []
     t_all = time.perf_counter()
     for cand in grid:
-        row = evaluate(*cand)
+        row = evaluate(*cand, extra=a.scheme)
         alpha, delta = cand[:2]
         rows.append(row)
         ok = row["still_speed"] < row["still_bound"]
@@ -80,7 +87,8 @@ def main(argv=None):
         w.writerows(rows)
     lam = rows[0]
     cmd = "python benchmarks/preset_grid.py" + (
-        f" --only {' '.join(a.only)} --name {a.name}" if a.only else "")
+        f" --only {' '.join(a.only)} --name {a.name}" if a.only else "") + (
+        f" --scheme '{json.dumps(a.scheme)}'" if a.scheme else "")
     with open(os.path.join(a.out, f"{a.name}.md"), "w") as f:
         f.write(f"Command: `{cmd}` ({time.perf_counter() - t_all:.0f} s). "
                 f"d/10, c0 = c0_factor sqrt(g d), cfl 0.4; waves: d = 0.3 m, H = 0.1 d, T = 1.0 s; "

@@ -65,11 +65,18 @@ FASTMATH = {'nsz', 'arcp', 'contract', 'afn', 'reassoc'}
 WALL_ALPHA_MIN = 0.02   # the walls' artificial viscosity is at least this (damps wall chatter)
 
 # the arrays the passes read and write, in storage (cell) order
-Fluid = namedtuple("Fluid", "x v rho p a drho inv_rho hyd pr2 wall_power")
+Fluid = namedtuple("Fluid", "x v rho p a drho inv_rho hyd pr2 wall_power grad gm")
 # the scheme's constants as the passes read them (SI units)
 Params = namedtuple("Params", "h mass rho0 g c0 gamma eos alpha nu delta wall_alpha p_min "
-                              "c_R s_min lam_smin riemann_eta riemann_floor")
+                              "c_R s_min lam_smin riemann_eta riemann_floor renormalised")
 DISSIPATIONS = ("artificial", "riemann")
+DIFFUSION_CORRECTIONS = ("hydrostatic", "renormalised")
+# a particle's renormalisation matrix M (the identity in a full support) is trusted when it is
+# not nearly flat, det M > RENORM_ISOTROPY (tr M / dim)^dim, and not nearly empty, tr M / dim >
+# RENORM_FILL; otherwise (spray, a string of particles) the hydrostatic gradient stands in.
+# (A settled tank's corners at the surface: ratio >= 0.6, tr/dim >= 0.25.)
+RENORM_ISOTROPY = 0.1
+RENORM_FILL = 0.1
 
 
 @dataclass(frozen=True)
@@ -103,6 +110,15 @@ class WCSPH(SchemeSettings):
         as strong as the unlimited solver in impacts. The walls keep ``alpha``.
     riemann_eta : float
         The limiter's slope eta (Zhang et al.: 3), 0.1-100.
+    diffusion_correction : str
+        What the delta-SPH diffusion subtracts from a pair's density difference, so that it
+        does not diffuse a density field the flow should keep: "hydrostatic" (default; the
+        hydrostatic difference between the pair's heights, Fourtakas et al. 2019) or
+        "renormalised" (the linear difference from each particle's renormalised density
+        gradient, Antuono et al. 2010: the term vanishes for any linear density field,
+        including a wave's dynamic pressure near the free surface; one more pair pass a
+        step). A particle whose renormalisation matrix is nearly flat or empty (spray;
+        ``RENORM_ISOTROPY``, ``RENORM_FILL``) keeps the hydrostatic gradient.
     riemann_floor : float
         A linear floor under the limiter, beta >= ``riemann_floor`` c0 (0-1; default 0, the
         limiter of Zhang et al.): the quadratic dissipation alone leaves particle-scale
@@ -120,6 +136,7 @@ class WCSPH(SchemeSettings):
     dissipation: str = "artificial"
     riemann_eta: float = 3.0
     riemann_floor: float = 0.0
+    diffusion_correction: str = "hydrostatic"
 
     name = "wcsph"
 
@@ -136,6 +153,12 @@ class WCSPH(SchemeSettings):
         check_choice("dissipation", self.dissipation, DISSIPATIONS)
         check_range("riemann_eta", self.riemann_eta, 0.1, 100)
         check_range("riemann_floor", self.riemann_floor, 0, 1)
+        check_choice("diffusion_correction", self.diffusion_correction, DIFFUSION_CORRECTIONS)
+        if self.diffusion_correction == "renormalised" and (self.density == "summation"
+                                                            or self.delta == 0):
+            raise ValueError("diffusion_correction='renormalised' corrects the delta-SPH "
+                             "diffusion of continuity density: it needs density='continuity' "
+                             f"and delta > 0 (got density={self.density!r}, delta={self.delta})")
         if self.dissipation != "riemann" and self.riemann_floor > 0:
             raise ValueError(f"riemann_floor={self.riemann_floor} needs dissipation='riemann' "
                              f"(got {self.dissipation!r}, whose pairs use alpha)")
@@ -175,12 +198,21 @@ class WCSPHStep(TimeStep):
         self.hyd = np.zeros(n)          # local hydrostatic density gradient)
         self.pr2 = np.zeros(n)
         self.wall_power = np.zeros(n)
+        renorm = settings.diffusion_correction == "renormalised"
+        # the renormalised density gradient and its accumulators (the unnormalised gradient,
+        # then the symmetric matrix's 3 or 6 components, in one row: one cache line for
+        # the pair pass's scatter); empty where unused
+        self.grad = np.zeros((n if renorm else 0, dim))
+        self.gm = np.zeros((n if renorm else 0, dim + (3 if dim == 2 else 6)))
+        if renorm:      # the force pass leaves grad for the next step's continuity pass
+            self.carried = WCSPHStep.carried + ("grad",)
+            self.saved = WCSPHStep.saved + ("grad",)
         self.params = Params(sc.h, sim.mass, ph.rho0, ph.g, self.c0, settings.gamma, self._eos,
                              settings.alpha, ph.nu, settings.delta,
                              max(settings.alpha, WALL_ALPHA_MIN), p_min, settings.c_R,
                              sim.s_min, table_lookup(sim.walls.tabs, LAM, sim.s_min, sim.H),
                              settings.riemann_eta if settings.dissipation == "riemann" else 0.0,
-                             settings.riemann_floor * self.c0)
+                             settings.riemann_floor * self.c0, renorm)
         self.speed_limit = self.c0
         self.speed_limit_reason = (f"exceeds the sound speed c0={self.c0:.3g} m/s (the weakly "
                                    f"compressible model broke down)")
@@ -189,7 +221,7 @@ class WCSPHStep(TimeStep):
         sa = sim.scheme_arrays()
         # the arrays are updated in place (never reallocated), so the tuples are built once
         self._fluid = Fluid(sa.x, sa.v, sa.rho, sa.p, self.a, self.drho, self.inv_rho,
-                            self.hyd, self.pr2, self.wall_power)
+                            self.hyd, self.pr2, self.wall_power, self.grad, self.gm)
         self._x_ref = sa.x_ref
 
     def fluid(self):
@@ -302,6 +334,8 @@ def continuity_pass(fl, nb, kern, walls, prm, dim):
     g = prm.g
     dcoef = delta * hs * c0 * 2.0 * m
     hyd = fl.hyd                    # the local hydrostatic density gradient (kg/m^4)
+    grad = fl.grad                  # or the renormalised gradient (the last force pass's)
+    renorm = prm.renormalised
     for colour in range(2):
         for k in prange(colour_slabs(slab, colour)):
             lo, hi = slab_range(slab, colour, k)
@@ -330,10 +364,17 @@ def continuity_pass(fl, nb, kern, walls, prm, dim):
                     dj = -cont
                     dr -= cont
                     if delta > 0.0:
-                        # the pair's density difference less the hydrostatic one between
-                        # their heights (trapezoid of the local gradients)
-                        rz = r1 if dim == 2 else r2                  # z_i - z_j
-                        diff = rho[j] - rhoi - 0.5 * (hyd[i] + hyd[j]) * rz
+                        if renorm:
+                            # less the linear difference of the renormalised gradients
+                            gr = (grad[i, 0] + grad[j, 0]) * r0 + (grad[i, 1] + grad[j, 1]) * r1
+                            if dim == 3:
+                                gr += (grad[i, 2] + grad[j, 2]) * r2
+                            diff = rho[j] - rhoi + 0.5 * gr
+                        else:
+                            # less the hydrostatic difference between their heights
+                            # (trapezoid of the local gradients)
+                            rz = r1 if dim == 2 else r2                  # z_i - z_j
+                            diff = rho[j] - rhoi - 0.5 * (hyd[i] + hyd[j]) * rz
                         dr += dcoef * diff * f * inv_rho[j]
                         dj -= dcoef * diff * f * inv_rho[i]
                     drho_out[j] += dj
@@ -343,14 +384,70 @@ def continuity_pass(fl, nb, kern, walls, prm, dim):
 
 
 @njit(cache=True, inline="always")
-def prepare_forces_one(rho, p, inv_rho, pr2, a, dim, i):
-    """The force pass's inputs for particle i: inv_rho = 1/rho, pr2 = p/rho^2, a = 0.
+def renormalise_one(grad, gm, hyd_i, dim, i):
+    """grad[i] = M_i^-1 u_i from the accumulators gm[i] = (u_i, M_i) the force pass filled (docstring of
+    ``WCSPH.diffusion_correction``): <grad rho>_i = M_i^-1 sum_j V_j (rho_j - rho_i) grad_i W_ij,
+    M_i = sum_j V_j (x_j - x_i) (x) grad_i W_ij = sum_j V_j F r_ij (x) r_ij (the identity in a
+    full support; Antuono et al. 2010 after Randles & Libersky 1996), exact for a linear field
+    wherever M_i is regular -- also at a free surface or a wall, where the support is cut. A
+    particle whose M_i is nearly flat or empty (spray; ``RENORM_ISOTROPY``, ``RENORM_FILL``)
+    takes the hydrostatic gradient (0, ..., -hyd_i) instead."""
+    if dim == 2:
+        u0 = gm[i, 0]
+        u1 = gm[i, 1]
+        a = gm[i, 2]
+        b = gm[i, 3]
+        c = gm[i, 4]
+        det = a * c - b * b
+        tr = 0.5 * (a + c)
+        if tr > RENORM_FILL and det > RENORM_ISOTROPY * tr * tr:
+            grad[i, 0] = (c * u0 - b * u1) / det
+            grad[i, 1] = (a * u1 - b * u0) / det
+        else:
+            grad[i, 0] = 0.0
+            grad[i, 1] = -hyd_i
+    else:
+        u0 = gm[i, 0]
+        u1 = gm[i, 1]
+        u2 = gm[i, 2]
+        a = gm[i, 3]        # xx, xy, yy, xz, yz, zz
+        b = gm[i, 4]
+        c = gm[i, 5]
+        e = gm[i, 6]
+        f = gm[i, 7]
+        q = gm[i, 8]
+        # cofactors of the symmetric [[a, b, e], [b, c, f], [e, f, q]]
+        c00 = c * q - f * f
+        c01 = e * f - b * q
+        c02 = b * f - c * e
+        c11 = a * q - e * e
+        c12 = b * e - a * f
+        c22 = a * c - b * b
+        det = a * c00 + b * c01 + e * c02
+        tr = (a + c + q) / 3.0
+        if tr > RENORM_FILL and det > RENORM_ISOTROPY * tr * tr * tr:
+            grad[i, 0] = (c00 * u0 + c01 * u1 + c02 * u2) / det
+            grad[i, 1] = (c01 * u0 + c11 * u1 + c12 * u2) / det
+            grad[i, 2] = (c02 * u0 + c12 * u1 + c22 * u2) / det
+        else:
+            grad[i, 0] = 0.0
+            grad[i, 1] = 0.0
+            grad[i, 2] = -hyd_i
+
+
+@njit(cache=True, inline="always")
+def prepare_forces_one(rho, p, inv_rho, pr2, a, grad, gm, dim, i):
+    """The force pass's inputs for particle i: inv_rho = 1/rho, pr2 = p/rho^2, a = 0 (and
+    the renormalised gradient's accumulators, where used, 0).
     (Arrays, not the Fluid tuple: parfors lost stores through tuple fields in a prange.)"""
     r = 1.0 / rho[i]
     inv_rho[i] = r
     pr2[i] = p[i] * r * r
     for d in range(dim):
         a[i, d] = 0.0
+    if gm.shape[0] > 0:
+        for c in range(gm.shape[1]):
+            gm[i, c] = 0.0
 
 
 @njit(cache=True, parallel=True)
@@ -363,12 +460,14 @@ def update_density_pressure(fl, prm, dt, dim):
     inv_rho = fl.inv_rho
     pr2 = fl.pr2
     a = fl.a
+    grad = fl.grad
+    gm = fl.gm
     eos, rho0, c0, gamma, p_min = prm.eos, prm.rho0, prm.c0, prm.gamma, prm.p_min
     for i in prange(rho.shape[0]):
         r = rho[i] + dt * drho[i]
         rho[i] = r
         p[i] = floored_pressure(eos, r, rho0, c0, gamma, p_min)
-        prepare_forces_one(rho, p, inv_rho, pr2, a, dim, i)
+        prepare_forces_one(rho, p, inv_rho, pr2, a, grad, gm, dim, i)
 
 
 @njit(cache=True, parallel=True)
@@ -379,17 +478,22 @@ def pressure_prepare(fl, prm, dim):
     inv_rho = fl.inv_rho
     pr2 = fl.pr2
     a = fl.a
+    grad = fl.grad
+    gm = fl.gm
     eos, rho0, c0, gamma, p_min = prm.eos, prm.rho0, prm.c0, prm.gamma, prm.p_min
     for i in prange(rho.shape[0]):
         p[i] = floored_pressure(eos, rho[i], rho0, c0, gamma, p_min)
-        prepare_forces_one(rho, p, inv_rho, pr2, a, dim, i)
+        prepare_forces_one(rho, p, inv_rho, pr2, a, grad, gm, dim, i)
 
 
 @njit(cache=True, parallel=True, fastmath=FASTMATH)
 def force_pass(fl, nb, kern, walls, prm, dim):
     """Accelerations (pressure, artificial and laminar viscosity, gravity, walls) added to
     fl.a (zeroed by the caller), with inv_rho = 1/rho and pr2 = p/rho^2 given.
-    ``fl.wall_power[i]`` receives the power the walls' pressure terms put into particle i (W)."""
+    ``fl.wall_power[i]`` receives the power the walls' pressure terms put into particle i (W).
+    With ``prm.renormalised`` it also leaves the renormalised density gradient at these
+    positions in ``fl.grad`` (``renormalise_one``), which the next step's continuity pass
+    uses: one drift later, the same lag as the density the continuity pass reads."""
     x = fl.x
     v = fl.v
     rho = fl.rho
@@ -418,6 +522,10 @@ def force_pass(fl, nb, kern, walls, prm, dim):
     r_min = 1e-9 * H
     visc_w = prm.wall_alpha * c0 * hs * hs * 2.0
     zi = dim - 1
+    # the renormalised density gradient for the next step's diffusion (zeroed by the caller)
+    renorm = prm.renormalised
+    grad = fl.grad
+    gm = fl.gm
     for colour in range(2):
         for k in prange(colour_slabs(slab, colour)):
             lo, hi = slab_range(slab, colour, k)
@@ -433,6 +541,15 @@ def force_pass(fl, nb, kern, walls, prm, dim):
                 vi0 = v[i, 0]
                 vi1 = v[i, 1]
                 vi2 = v[i, 2] if dim == 3 else 0.0
+                g0 = 0.0
+                g1 = 0.0
+                g2 = 0.0
+                m00 = 0.0
+                m01 = 0.0
+                m11 = 0.0
+                m02 = 0.0
+                m12 = 0.0
+                m22 = 0.0
                 for jj in range(nnbr[i]):
                     j = nbr[i, jj]
                     r0 = xi0 - x[j, 0]
@@ -479,6 +596,43 @@ def force_pass(fl, nb, kern, walls, prm, dim):
                     a_out[j, 1] += by
                     if dim == 3:
                         a_out[j, 2] += bz
+                    if renorm:
+                        # V_j (rho_j - rho_i) grad_i W_ij and V_j F r_ij (x) r_ij, and the same
+                        # vectors for j with V_i (grad_j W_ji = +F r_ij, rho_i - rho_j)
+                        vj = m * inv_rho[j]
+                        vi = m * inv_rho[i]
+                        dfr = -f * (rho[j] - rhoi)
+                        g0 += vj * dfr * r0
+                        g1 += vj * dfr * r1
+                        q00 = f * r0 * r0
+                        q01 = f * r0 * r1
+                        q11 = f * r1 * r1
+                        m00 += vj * q00
+                        m01 += vj * q01
+                        m11 += vj * q11
+                        if dim == 2:
+                            gm[j, 0] += vi * dfr * r0
+                            gm[j, 1] += vi * dfr * r1
+                            gm[j, 2] += vi * q00
+                            gm[j, 3] += vi * q01
+                            gm[j, 4] += vi * q11
+                        else:
+                            g2 += vj * dfr * r2
+                            q02 = f * r0 * r2
+                            q12 = f * r1 * r2
+                            q22 = f * r2 * r2
+                            m02 += vj * q02
+                            m12 += vj * q12
+                            m22 += vj * q22
+                            gm[j, 0] += vi * dfr * r0
+                            gm[j, 1] += vi * dfr * r1
+                            gm[j, 2] += vi * dfr * r2
+                            gm[j, 3] += vi * q00
+                            gm[j, 4] += vi * q01
+                            gm[j, 5] += vi * q11
+                            gm[j, 6] += vi * q02
+                            gm[j, 7] += vi * q12
+                            gm[j, 8] += vi * q22
                 _, wx, wy, wz, pw, _ = plane_terms(walls, kern, x[i], vi0, vi1, vi2, rhoi,
                                                    pi_r2, p[i], g, visc_w, dim)
                 wall_power[i] = m * pw
@@ -487,6 +641,26 @@ def force_pass(fl, nb, kern, walls, prm, dim):
                 if dim == 3:
                     a_out[i, 2] += az + wz
                 a_out[i, zi] -= g
+                if renorm:
+                    gm[i, 0] += g0
+                    gm[i, 1] += g1
+                    if dim == 2:
+                        gm[i, 2] += m00
+                        gm[i, 3] += m01
+                        gm[i, 4] += m11
+                    else:
+                        gm[i, 2] += g2
+                        gm[i, 3] += m00
+                        gm[i, 4] += m01
+                        gm[i, 5] += m11
+                        gm[i, 6] += m02
+                        gm[i, 7] += m12
+                        gm[i, 8] += m22
+    if renorm:
+        eos, rho0, gamma = prm.eos, prm.rho0, prm.gamma
+        for i in prange(x.shape[0]):
+            renormalise_one(grad, gm, hydrostatic_density_gradient(eos, rho[i], rho0, c0, gamma, g),
+                            dim, i)
 
 
 @njit(cache=True, parallel=True)
