@@ -385,8 +385,8 @@ def continuity_pass(fl, nb, kern, walls, prm, dim):
 
 @njit(cache=True, inline="always")
 def renormalise_one(grad, gm, hyd_i, dim, i):
-    """grad[i] = M_i^-1 u_i from the accumulators gm[i] = (u_i, M_i) the force pass filled (docstring of
-    ``WCSPH.diffusion_correction``): <grad rho>_i = M_i^-1 sum_j V_j (rho_j - rho_i) grad_i W_ij,
+    """grad[i] = M_i^-1 u_i from the accumulators gm[i] = (u_i, M_i) the force pass filled
+    (docstring of ``WCSPH.diffusion_correction``): <grad rho>_i = M_i^-1 sum_j V_j (rho_j - rho_i) grad_i W_ij,
     M_i = sum_j V_j (x_j - x_i) (x) grad_i W_ij = sum_j V_j F r_ij (x) r_ij (the identity in a
     full support; Antuono et al. 2010 after Randles & Libersky 1996), exact for a linear field
     wherever M_i is regular -- also at a free surface or a wall, where the support is cut. A
