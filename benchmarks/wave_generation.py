@@ -13,6 +13,7 @@ benchmarks/results/wave_generation.md; ``--plots`` draws one figure per motion i
 (from the finest resolution run).
 """
 import argparse
+import json
 import math
 import os
 import sys
@@ -29,12 +30,13 @@ HERE = os.path.dirname(__file__)
 DOCS = os.path.join(HERE, "..", "docs")
 
 
-def scheme_for(n):
-    return PRESETS["fast"]["scheme"] if n <= 10 else None
+def scheme_for(n, extra=None):
+    base = PRESETS["fast"]["scheme"] if n <= 10 else None
+    return base if not extra else dict(base or {}, **extra)
 
 
-def run(n, periods):
-    dx, sch = 0.3 / n, scheme_for(n)
+def run(n, periods, extra=None):
+    dx, sch = 0.3 / n, scheme_for(n, extra)
     out = {}
     t0 = time.perf_counter()
     out["so1"] = validation.second_order_generation(second_order=False, dx=dx, scheme=sch)
@@ -157,11 +159,14 @@ def main(argv=None):
     p.add_argument("--d-over-dx", type=int, nargs="+", default=[10, 20])
     p.add_argument("--periods", type=int, default=100, help="peak periods of the irregular record")
     p.add_argument("--plots", action="store_true")
+    p.add_argument("--scheme", type=json.loads, default=None,
+                   help="JSON dict of scheme settings added at every resolution")
+    p.add_argument("--name", default="wave_generation", help="output file stem")
     a = p.parse_args(argv)
     table = []
     last = None
     for n in a.d_over_dx:
-        o = run(n, a.periods)
+        o = run(n, a.periods, a.scheme)
         table += rows(n, o, a.periods)
         last = (n, o)
         for r in rows(n, o, a.periods):
@@ -169,9 +174,11 @@ def main(argv=None):
     lines = ["| resolution | case | measured | reference | wall s |", "|---|---|---|---|---|"]
     lines += ["| " + " | ".join(r) + " |" for r in table]
     os.makedirs(os.path.join(HERE, "results"), exist_ok=True)
-    with open(os.path.join(HERE, "results", "wave_generation.md"), "w") as f:
+    extra = (f" --scheme '{json.dumps(a.scheme)}'" if a.scheme else "") + (
+        f" --name {a.name}" if a.name != "wave_generation" else "")
+    with open(os.path.join(HERE, "results", f"{a.name}.md"), "w") as f:
         f.write(f"`python benchmarks/wave_generation.py --d-over-dx {' '.join(map(str, a.d_over_dx))} "
-                f"--periods {a.periods}`\n\n" + "\n".join(lines) + "\n")
+                f"--periods {a.periods}{extra}`\n\n" + "\n".join(lines) + "\n")
     print("\n".join(lines))
     if a.plots and last is not None:
         plots(*last)

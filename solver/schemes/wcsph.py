@@ -16,7 +16,10 @@ r_ij = x_i - x_j, v_ij = v_i - v_j, grad_i W_ij = -F(r) r_ij, h = H/2):
   ``rho^H_ji = (G_i + G_j) / 2 (z_i - z_j)``, ``G = rho g / c(rho)^2``, ``c^2 = dp/drho``:
   with the linearised ``rho0 g / c0^2`` the Tait fluid at c0 = 5 sqrt(g d) is 3.6 % compressed
   at the floor, where the true gradient is 16 % smaller; the diffusion then drives the
-  density off its hydrostatic profile, and a still tank gathers speed by itself)
+  density off its hydrostatic profile, and a still tank gathers speed by itself); or, with
+  ``diffusion_correction="renormalised"``, ``rho_j - rho_i + (G_i + G_j) / 2 . r_ij`` with the
+  renormalised gradients G (Antuono et al. 2010): zero for any linear density field, so a
+  wave's dynamic pressure is not diffused away at the free surface
 * pressure     ``a_i = -sum_j m (p_i/rho_i^2 + p_j/rho_j^2) grad_i W_ij``, p from the Tait or
   linear equation of state (``solver.eos``) with a tension floor
 * art. visc.   ``Pi_ij = -alpha c0 h mu_ij / rhobar_ij``, ``mu_ij = h v_ij.r_ij / (r^2 + 0.01 h^2)``
