@@ -18,15 +18,22 @@ FAST_CASES = ("bang_bang_wall", "wall_starts_instantly", "flap_large_angle", "st
               "very_coarse_flume", "still_tank_coarse")
 # with a linear floor under the limiter (riemann_floor) the still tank settles: 0.004 m/s
 RIEMANN_FLOOR = {"dissipation": "riemann", "riemann_floor": 0.02}
+# the fast preset with the renormalised density diffusion (an option, docs/results.md
+# "Renormalised density diffusion"): the walls driven hard, the flap's hinge (17.1 % bulk
+# compression against 15.4 % with the preset; bound 20 %) and a still tank (0.0045 m/s)
+FAST_RENORM = dict(FAST, diffusion_correction="renormalised")
+RENORM_CASES = ("bang_bang_wall", "flap_large_angle", "still_tank_coarse")
 CASES = ([(name, None) for name in sorted(validation.HARD_CASES)]
          + [(name, RIEMANN) for name in sorted(validation.HARD_CASES)
             if not name.startswith("still_tank")]
-         + [(name, FAST) for name in FAST_CASES] + [("still_tank", RIEMANN_FLOOR)])
+         + [(name, FAST) for name in FAST_CASES] + [("still_tank", RIEMANN_FLOOR)]
+         + [(name, FAST_RENORM) for name in RENORM_CASES])
 
 
 def _label(scheme):
     return {None: "artificial", id(RIEMANN): "riemann", id(RIEMANN_FLOOR): "riemann-floor",
-            id(FAST): "fast"}[None if scheme is None else id(scheme)]
+            id(FAST): "fast", id(FAST_RENORM): "fast-renormalised"}[None if scheme is None
+                                                                     else id(scheme)]
 
 
 @pytest.mark.parametrize("name,scheme", CASES, ids=[f"{n}-{_label(s)}" for n, s in CASES])
