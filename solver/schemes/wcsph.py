@@ -544,6 +544,7 @@ def force_pass(fl, nb, kern, walls, prm, dim):
                 vi0 = v[i, 0]
                 vi1 = v[i, 1]
                 vi2 = v[i, 2] if dim == 3 else 0.0
+                vol_i = m * inv_rho[i]     # (for the renormalised gradient)
                 g0 = 0.0
                 g1 = 0.0
                 g2 = 0.0
@@ -602,8 +603,8 @@ def force_pass(fl, nb, kern, walls, prm, dim):
                     if renorm:
                         # V_j (rho_j - rho_i) grad_i W_ij and V_j F r_ij (x) r_ij, and the same
                         # vectors for j with V_i (grad_j W_ji = +F r_ij, rho_i - rho_j)
+                        # gm rows: the gradient's dim components, then xx, xy, yy (, xz, yz, zz)
                         vj = m * inv_rho[j]
-                        vi = m * inv_rho[i]
                         dfr = -f * (rho[j] - rhoi)
                         g0 += vj * dfr * r0
                         g1 += vj * dfr * r1
@@ -613,13 +614,12 @@ def force_pass(fl, nb, kern, walls, prm, dim):
                         m00 += vj * q00
                         m01 += vj * q01
                         m11 += vj * q11
-                        if dim == 2:
-                            gm[j, 0] += vi * dfr * r0
-                            gm[j, 1] += vi * dfr * r1
-                            gm[j, 2] += vi * q00
-                            gm[j, 3] += vi * q01
-                            gm[j, 4] += vi * q11
-                        else:
+                        gm[j, 0] += vol_i * dfr * r0
+                        gm[j, 1] += vol_i * dfr * r1
+                        gm[j, dim] += vol_i * q00
+                        gm[j, dim + 1] += vol_i * q01
+                        gm[j, dim + 2] += vol_i * q11
+                        if dim == 3:
                             g2 += vj * dfr * r2
                             q02 = f * r0 * r2
                             q12 = f * r1 * r2
@@ -627,15 +627,10 @@ def force_pass(fl, nb, kern, walls, prm, dim):
                             m02 += vj * q02
                             m12 += vj * q12
                             m22 += vj * q22
-                            gm[j, 0] += vi * dfr * r0
-                            gm[j, 1] += vi * dfr * r1
-                            gm[j, 2] += vi * dfr * r2
-                            gm[j, 3] += vi * q00
-                            gm[j, 4] += vi * q01
-                            gm[j, 5] += vi * q11
-                            gm[j, 6] += vi * q02
-                            gm[j, 7] += vi * q12
-                            gm[j, 8] += vi * q22
+                            gm[j, 2] += vol_i * dfr * r2
+                            gm[j, 6] += vol_i * q02
+                            gm[j, 7] += vol_i * q12
+                            gm[j, 8] += vol_i * q22
                 _, wx, wy, wz, pw, _ = plane_terms(walls, kern, x[i], vi0, vi1, vi2, rhoi,
                                                    pi_r2, p[i], g, visc_w, dim)
                 wall_power[i] = m * pw
@@ -647,15 +642,11 @@ def force_pass(fl, nb, kern, walls, prm, dim):
                 if renorm:
                     gm[i, 0] += g0
                     gm[i, 1] += g1
-                    if dim == 2:
-                        gm[i, 2] += m00
-                        gm[i, 3] += m01
-                        gm[i, 4] += m11
-                    else:
+                    gm[i, dim] += m00
+                    gm[i, dim + 1] += m01
+                    gm[i, dim + 2] += m11
+                    if dim == 3:
                         gm[i, 2] += g2
-                        gm[i, 3] += m00
-                        gm[i, 4] += m01
-                        gm[i, 5] += m11
                         gm[i, 6] += m02
                         gm[i, 7] += m12
                         gm[i, 8] += m22
