@@ -9,12 +9,16 @@ renormalised (Antuono et al. 2010; ``WCSPH.diffusion_correction``), paired at th
   controlled runs that split what damps modes 2-3 (``--split``: alpha 0, delta 0.02, the walls'
   viscosity floor at alpha, all three, half the amplitude, c0 = 10 sqrt(g d), d/20);
 * the cost of a step (a 4 m d/10 flume, 1,330 particles, one thread, best of 5 half-second
-  runs in each of two alternating processes per correction).
+  runs in each of two alternating processes per correction);
+* with ``--awas``, the active absorber in the closed 6 m flume (``validation.awas_generation``'s
+  case, 60 s): its mean offset and slow strokes over the stroke S, and the low-frequency
+  (< 0.3 Hz) rms of the surface it reads and of the paddle, from 20 s on (its log).
 
-    python benchmarks/diffusion_correction.py [--skip-near-field] [--split] [--out benchmarks/results]
+    python benchmarks/diffusion_correction.py [--skip-near-field] [--split] [--awas]
+                                              [--out benchmarks/results]
 
-Writes diffusion_correction.md. About 12 minutes on one core (the d/20 near field is 8 of them;
-``--split`` adds 3).
+Writes diffusion_correction.md. About 5 minutes on one core (most of it the d/20 near field);
+``--split`` and ``--awas`` add a minute or two each.
 """
 import argparse
 import json
@@ -75,10 +79,38 @@ def sloshing(correction, changes=None, wall_floor=None, **kw):
         wcsph.WALL_ALPHA_MIN = old
 
 
+def awas(correction, period=1.2, height=0.025, depth=0.3, length=6.0, duration=60.0):
+    """The closed-flume absorber run of ``validation.awas_generation``, with the absorber's log."""
+    import numpy as np
+    from scipy.signal import welch
+
+    from solver import Simulation, scenes, theory
+    sc = scenes.wave_machine(dim=2, dx=depth / 10, depth=depth, length=length, absorber=False,
+                             motion="sine", period=period, height=height, probes=(),
+                             scheme=_fast(correction), absorption=True)
+    sim = Simulation(sc)
+    S = theory.stroke_for_height("piston", height, period, depth)
+    sim.advance(duration)
+    mot = next(pl.motion for pl in sc.planes if pl.name == "paddle")
+    t, X, _, eta_m, _ = mot.history()
+    after = t > 5 * period
+    w = int(round(5 * period / mot.control_dt))
+    slow = np.convolve(X, np.ones(w) / w, mode="valid")[w:]
+    m = t > 20.0
+
+    def low_rms(sig):
+        f, P = welch(sig[m] - sig[m].mean(), fs=1.0 / mot.control_dt, nperseg=1024)
+        b = f < 0.3
+        return float(np.sqrt(np.trapezoid(P[b], f[b])))
+    return {"drift": abs(float(X[after].mean())) / S, "excursion": float(np.abs(slow).max()) / S,
+            "eta_low_mm": 1e3 * low_rms(eta_m), "x_low_mm": 1e3 * low_rms(X)}
+
+
 def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--skip-near-field", action="store_true")
     p.add_argument("--split", action="store_true", help="the controlled sloshing runs")
+    p.add_argument("--awas", action="store_true", help="the active absorber in a closed flume")
     p.add_argument("--out", default=os.path.join(HERE, "results"))
     a = p.parse_args(argv)
     import numba
@@ -106,6 +138,15 @@ def main(argv=None):
             z = sloshing("renormalised", changes, floor, **kw)
             lines.append(f"| {name} | renormalised | {z[0]:.4f} | {z[1]:.4f} | {z[2]:.4f} |")
             print(lines[-1], flush=True)
+    if a.awas:
+        lines += ["", "| absorber, closed 6 m flume, 60 s | mean offset / S | slow strokes "
+                  "(5-period means) / S | surface < 0.3 Hz, rms (mm) | paddle < 0.3 Hz, rms (mm) |",
+                  "|---|---|---|---|---|"]
+        for c in CORRECTIONS:
+            r = awas(c)
+            lines.append(f"| {c} | {r['drift']:.3f} | {r['excursion']:.3f} | "
+                         f"{r['eta_low_mm']:.2f} | {r['x_low_mm']:.1f} |")
+            print(lines[-1], flush=True)
     lines += ["", "| correction | us per step (best, 2 processes) | particles |", "|---|---|---|"]
     env = dict(os.environ, PYTHONPATH=ROOT + os.pathsep + os.environ.get("PYTHONPATH", ""),
                NUMBA_NUM_THREADS="1")
@@ -123,7 +164,7 @@ def main(argv=None):
     lines.append(f"\nrenormalised / hydrostatic cost per step: {ratio:.2f}")
     os.makedirs(a.out, exist_ok=True)
     cmd = "python benchmarks/diffusion_correction.py" + (" --skip-near-field" if a.skip_near_field else "") + (
-        " --split" if a.split else "")
+        " --split" if a.split else "") + (" --awas" if a.awas else "")
     with open(os.path.join(a.out, "diffusion_correction.md"), "w") as f:
         f.write(f"Command: `{cmd}` ({time.perf_counter() - t_all:.0f} s, one thread).\n\n")
         f.write("\n".join(lines) + "\n")
