@@ -2,7 +2,10 @@
 environment's default configuration, with WaveMachine-v0's wave-height error against Biesel
 (the Biesel sine's measured height at the probe) beside it.
 
-    python benchmarks/env_speed.py [--steps N] [--threads 1 2] [--out benchmarks/results]
+    python benchmarks/env_speed.py [--steps N] [--threads 1 2] [--repeats 3] [--out benchmarks/results]
+
+Each configuration runs ``--repeats`` times in fresh processes and the fastest is kept (a
+shared two-core machine is noisy; the table gives the slowest beside it).
 """
 import argparse
 import json
@@ -56,6 +59,7 @@ def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--steps", type=int, default=400)
     p.add_argument("--threads", type=int, nargs="+", default=[1, 2])
+    p.add_argument("--repeats", type=int, default=3)
     p.add_argument("--out", default=os.path.join(HERE, "results"))
     a = p.parse_args(argv)
     os.makedirs(a.out, exist_ok=True)
@@ -64,20 +68,26 @@ def main(argv=None):
                             ("sph_gym/WaveAbsorb-v0", {"mode": 1, "amplitude": 0.015})):
         for th in a.threads:
             code = CODE.format(threads=th, env_id=env_id, steps=a.steps, options=repr(options))
-            r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
-                               env=dict(os.environ, PYTHONPATH=ROOT), timeout=3600)
-            if r.returncode != 0:
-                raise SystemExit(r.stderr[-3000:])
-            row = {"env": env_id, "threads": th, **json.loads(r.stdout.strip().splitlines()[-1])}
+            runs = []
+            for _ in range(a.repeats):
+                r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                                   env=dict(os.environ, PYTHONPATH=ROOT), timeout=3600)
+                if r.returncode != 0:
+                    raise SystemExit(r.stderr[-3000:])
+                runs.append(json.loads(r.stdout.strip().splitlines()[-1]))
+            best = max(runs, key=lambda q: q["steps_per_s"])
+            row = {"env": env_id, "threads": th, **best,
+                   "slowest_steps_per_s": min(q["steps_per_s"] for q in runs)}
             rows.append(row)
             print(json.dumps(row), flush=True)
-    md = [f"Command: `python benchmarks/env_speed.py --steps {a.steps}` on {os.cpu_count()} cores.\n",
+    md = [f"Command: `python benchmarks/env_speed.py --steps {a.steps} --repeats {a.repeats}` on "
+          f"{os.cpu_count()} cores; best of {a.repeats} runs (slowest in brackets).\n",
           "| env | threads | particles | dx (m) | env steps/s | simulated s per wall s | solver sub-steps per step | wave height vs Biesel |",
           "|---|---|---|---|---|---|---|---|"]
     for r in rows:
         he = f"{100 * r['height_error']:+.1f} % ({1000 * r['wave_height']:.1f} vs {1000 * r['biesel_height']:.1f} mm)" if "height_error" in r else "n/a"
         md.append(f"| {r['env']} | {r['threads']} | {r['particles']} | {r['dx']:.3f} | "
-                  f"{r['steps_per_s']:.0f} | {r['sim_s_per_wall_s']:.2f} | {r['substeps_per_step']:.1f} | {he} |")
+                  f"{r['steps_per_s']:.0f} ({r['slowest_steps_per_s']:.0f}) | {r['sim_s_per_wall_s']:.2f} | {r['substeps_per_step']:.1f} | {he} |")
     with open(os.path.join(a.out, "env_speed.md"), "w") as f:
         f.write("\n".join(md) + "\n")
     with open(os.path.join(a.out, "env_speed.json"), "w") as f:
