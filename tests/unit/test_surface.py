@@ -63,3 +63,53 @@ def test_surface_follows_a_known_displacement():
     h1 = sim.surface_heights(np.linspace(0, 1.2, 61))
     assert np.sum(h1 - h0) * 0.02 == pytest.approx(grow, rel=1e-9)
     assert np.argmax(h1 - h0) == 30
+
+
+def _flap_tank(theta, dx=0.001, depth=0.3, length=1.2):
+    """A still tank whose x = 0 wall is a flap hinged on the floor, turned by theta (rad,
+    > 0 leaning into the fluid), with a fine square lattice filling exactly the fluid
+    region (right of the face, below the still level): a stand-in for a Simulation with the
+    attributes ``column_heights`` reads."""
+    from types import SimpleNamespace
+
+    from solver.walls import N0, NCOL, P0
+    xs = np.arange(0.5 * dx - 0.05, length, dx)
+    zs = np.arange(0.5 * dx, depth, dx)
+    X, Z = np.meshgrid(xs, zs, indexing="ij")
+    keep = (X > Z * np.tan(theta)) & (X < length)
+    x = np.column_stack([X[keep], Z[keep]])
+    planes = np.zeros((3, NCOL))
+    planes[0, N0:N0 + 2] = (np.cos(theta), -np.sin(theta))     # the flap through (0, 0)
+    planes[1, N0 + 1] = 1.0                                      # the floor
+    planes[2, P0], planes[2, N0] = length, -1.0                  # the far wall
+    scene = SimpleNamespace(width=1.0, tank_lo=np.array([-0.1, 0.0]),
+                            tank_hi=np.array([length, 0.5]), depth=depth, dx=dx)
+    rho0 = 1000.0
+    return SimpleNamespace(particles=SimpleNamespace(x=x, rho=np.full(len(x), rho0)),
+                           mass=rho0 * dx * dx, dim=2, scene=scene,
+                           walls=SimpleNamespace(planes=planes))
+
+
+@pytest.mark.parametrize("theta", [0.03, -0.03, 0.1])
+def test_still_water_at_a_tilted_flap_reads_flat(theta):
+    """Still water against a flap turned by theta (its still-water line displaced
+    X = d tan(theta), 9 mm at 0.03 rad): every bin of the tank, those at the flap included,
+    reads the still level within the lattice's staircase along the face (measured 0.01 mm
+    at dx = 1 mm, 0.5 mm at 2 mm, 1 mm at 4 mm), where the fold at the vertical alone reads
+    the wedge under the face as a 36 mm elevation in the first bin (12 % of d): the
+    reading without the wedge correction is checked to be that far off, so the test can
+    fail."""
+    from solver.diagnostics import _wedge_correction, bin_half_width, wall_extent
+    d = 0.3
+    sim = _flap_tank(theta)
+    lo, hi = wall_extent(sim)
+    assert lo == pytest.approx(d * np.tan(theta), rel=1e-12)
+    edges = np.linspace(lo, 1.2, 33)
+    h = diagnostics.surface_heights(sim, edges)
+    assert np.max(np.abs(h - d)) < 2e-4 * d, np.max(np.abs(h - d)) / d
+    b = bin_half_width(sim, edges[1] - edges[0])
+    c = 0.5 * (edges[1:] + edges[:-1])
+    wedge = _wedge_correction(sim, c, b, lo, hi)
+    assert abs(wedge[0]) > 0.1 * d                             # the first bin's wedge reading
+    assert np.sign(wedge[0]) == np.sign(theta)
+    assert np.all(wedge[c > lo + 2 * b] == 0.0)                # nothing beyond the hat's reach
