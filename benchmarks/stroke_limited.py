@@ -2,7 +2,7 @@
 then the table of returns and normalised scores against the optimal-control bound (``table``
 also serves any WaveAbsorb-type env: ``--env sph_gym/WaveAbsorb-v1 --baseline linear_absorber``).
 
-    python benchmarks/stroke_limited.py tune  [--seeds 0-19]
+    python benchmarks/stroke_limited.py tune  [--seeds 0-19] [--gains 0.2 0.25 ...] [--env-kwargs '{"paddle": "flap"}']
     python benchmarks/stroke_limited.py speed [--threads 1]
     python benchmarks/stroke_limited.py plot  [--seed 1000] [--model runs/.../best_model.zip]
     python benchmarks/stroke_limited.py table [--episodes 30] [--seed 1000] [--backend linear sph]
@@ -67,9 +67,10 @@ def make(backend, d_over_dx=None):
 
 def tune(args):
     from agents.baselines import Awas, rollout
+    ENV_KWARGS.update(json.loads(args.env_kwargs))
     env = make("linear")
     sq = math.sqrt(9.81 / 0.3)
-    gains = [0.2, 0.25, 0.3, 0.35, 0.4, 0.45, 0.5, 0.6]
+    gains = args.gains
     taus = [0.0, 1.0, 2.0, 3.0, 4.0, 6.0, 8.0]
     grid = {}
     t0 = time.perf_counter()
@@ -77,8 +78,8 @@ def tune(args):
         for tau in taus:
             pol = Awas(env, gain=g * sq, drift_time=tau)
             grid[(g, tau)] = float(np.mean([rollout(env, pol, seed=s)[0] for s in args.seeds]))
-    print(f"mean return on seeds {args.seeds[0]}-{args.seeds[-1]} (linear backend), "
-          f"{time.perf_counter() - t0:.0f} s")
+    print(f"mean return on seeds {args.seeds[0]}-{args.seeds[-1]} (linear backend"
+          f"{', ' + args.env_kwargs if ENV_KWARGS else ''}), {time.perf_counter() - t0:.0f} s")
     print("gain_factor \\ drift_time | " + " | ".join(f"{t:g}" for t in taus))
     for g in gains:
         print(f"{g:g} | " + " | ".join(f"{grid[(g, t)]:.2f}" for t in taus))
@@ -266,6 +267,9 @@ def main(argv=None):
     sub = p.add_subparsers(dest="cmd", required=True)
     t = sub.add_parser("tune")
     t.add_argument("--seeds", type=seeds_arg, default=list(range(20)))
+    t.add_argument("--gains", type=float, nargs="+", default=[0.2, 0.25, 0.3, 0.35, 0.4, 0.45, 0.5, 0.6],
+                   help="gain factors (of sqrt(g/d), in the wall's still-water-level speed)")
+    t.add_argument("--env-kwargs", default="{}", help='JSON env kwargs, e.g. \'{"paddle": "flap"}\'')
     sp_ = sub.add_parser("speed")
     sp_.add_argument("--threads", type=int, default=1)
     pl = sub.add_parser("plot")
