@@ -716,11 +716,11 @@ def focused_generation(amplitude=0.02, tp=1.0, focus_x=1.5, focus_t=10.0, paddle
 
 
 def awas_reflection(absorb=True, period=1.2, height=0.025, depth=0.3, dx=None, scheme=None,
-                    length=6.0, n_periods=5, absorption=None):
+                    length=6.0, n_periods=5, absorption=None, paddle="piston"):
     """The reflection coefficient of the paddle at x = 0 (docs/physics.md, "Active
     absorption"): a sine piston in place of the far wall sends regular waves toward it; with
-    ``absorb`` the paddle is an active absorber (``motion="absorb"``), else it stays still
-    (a wall). Three gauges a wavelength and more in front of it (Mansard & Funke spacing:
+    ``absorb`` the paddle (``paddle``, "piston" or "flap") is an active absorber
+    (``motion="absorb"``), else it stays still (a wall). Three gauges a wavelength and more in front of it (Mansard & Funke spacing:
     x12 = L/10, x13 = L/4) separate the wave coming in from the one going out, over
     ``n_periods`` periods once the reflection has formed and before the far paddle's
     re-reflection returns.
@@ -740,7 +740,8 @@ def awas_reflection(absorb=True, period=1.2, height=0.025, depth=0.3, dx=None, s
     else:
         kw = dict(motion="commanded", stroke=S, period=period)
     sc = scenes.wave_machine(dim=2, dx=dx, depth=depth, length=length, absorber=False,
-                             far_paddle=(S, period, 0.0), probes=(), scheme=scheme, **kw)
+                             far_paddle=(S, period, 0.0), probes=(), scheme=scheme,
+                             paddle=paddle, **kw)
     sim, t0, n0 = _start(sc)
     ramp = period
     t_back = ramp + length / cg + x1 / cg         # the wall's reflection at the gauges

@@ -108,6 +108,16 @@ def test_active_absorption_removes_the_reflection(reflection_runs):
     assert awas["incident"] == pytest.approx(wall["incident"], rel=0.15)
 
 
+def test_active_absorption_at_a_flap(reflection_runs):
+    """The same incident waves absorbed by a flap (its gain and gauge in still-water-level
+    units): reflection below 10 % (measured 4.2 %; 80 % before the surface gauge took the wedge
+    under the flap's face out of the column, when the absorber chased its own tilt)."""
+    _, wall = reflection_runs
+    flap = validation.awas_reflection(absorb=True, paddle="flap", dx=0.03, scheme=FAST)
+    assert flap["kr"] < 0.10
+    assert flap["incident"] == pytest.approx(wall["incident"], rel=0.15)
+
+
 def test_active_absorber_makes_waves_in_a_closed_flume_without_drifting():
     """Generation with absorption in a closed 4 m flume (the far wall reflects) for 60 s:
     the paddle's mean position stays within 10 % of the first-order stroke S (over the run
