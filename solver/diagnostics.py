@@ -16,12 +16,13 @@ exact on a lattice of spacing dx (docs/physics.md, "Measuring the surface"):
 * near an end wall the part of the hat beyond the wall is folded back into the fluid (each
   particle also counts at its mirror image), which is exact for the mirror-symmetric lattice
   a wall sees and matches the wall's no-flux condition (d eta / dx = 0 there).
-* an inclined end wall (a flap) is folded at the vertical through its still-water line, and
-  the wedge between that vertical and the face, below the still level, is taken out of the
-  column exactly (``_wedge_correction``): the fluid a forward-leaning flap holds under its
-  face, or the flap's own body behind it, would otherwise read as an elevation of about
-  X d / b in phase with the flap (X its still-water displacement; ~2x the true near-field
-  elevation of a 10 mm stroke, docs/results.md, "The surface at a flap").
+* at an inclined end wall (a flap) each particle is folded at the face at its own height
+  (mirror x' = 2 x_face(z) - x), so every row of a lattice that follows the face reads
+  exactly as at a vertical wall. Folding at the vertical through the still-water line instead
+  read the wedge between that vertical and the face as surface elevation, ~X d / b in phase
+  with the flap (X its still-water displacement; 36 mm in the first bin of a still tank at
+  X = 9 mm, twice the true near-field elevation of a 10 mm stroke: docs/results.md, "The
+  surface at a flap").
 """
 import math
 
@@ -35,67 +36,47 @@ def _hat(u, b):
     return np.clip(1.0 - np.abs(u) / b, 0.0, None) / b
 
 
-def _folded_weights(xs, ck, half_width, lo, hi):
-    """(centres, points) hat weights of points ``xs`` for centres ``ck`` (a column), folded
-    at the end walls' verticals lo and hi."""
-    return (_hat(xs[None, :] - ck, half_width) + _hat(2 * lo - xs[None, :] - ck, half_width)
-            + _hat(2 * hi - xs[None, :] - ck, half_width))
-
-
-# levels (and points per level) of the wedge integral: midpoint rule on a triangle whose
-# hat weight is piecewise linear; 1e-4 of the wedge's reading at a 10 mm flap stroke
-WEDGE_LEVELS = 64
-WEDGE_POINTS = 8
-
-
-def _wedge_correction(sim, c, half_width, lo, hi):
-    """Area (m^2 per m of span, folded hat-weighted, per centre) to subtract from the
-    particles' sum for inclined end walls: the signed wedge between the vertical x = lo (or
-    hi) through the wall's still-water line and its face, from the floor to the still level.
-    Positive where fluid lies beyond the vertical (a flap leaning into the fluid), negative
-    where the wall's body fills what the fold assumes is fluid. Zero for vertical walls."""
+def _fold_lines(sim, z):
+    """(lo, hi) arrays: where the end walls that bound the fluid at the still level
+    (``wall_extent``) cut each height z -- the per-particle fold lines. Vertical walls give
+    constants; an inclined one (a flap) follows its face."""
     sc = sim.scene
     dim = sim.dim
+    z_s = sc.depth if sc.depth is not None else 0.5 * (sc.tank_lo[-1] + sc.tank_hi[-1])
+    lo, hi = wall_extent(sim)
+    lo_z = np.full(z.shape, lo)
+    hi_z = np.full(z.shape, hi)
     table = sim.walls.planes
-    z0 = sc.tank_lo[-1]
-    z1 = sc.depth if sc.depth is not None else 0.5 * (z0 + sc.tank_hi[-1])
-    corr = np.zeros(len(c))
-    zs = z0 + (np.arange(WEDGE_LEVELS) + 0.5) * (z1 - z0) / WEDGE_LEVELS
-    u = (np.arange(WEDGE_POINTS) + 0.5) / WEDGE_POINTS
     for k in range(table.shape[0]):
         P = table[k, P0:P0 + dim]
         n = table[k, N0:N0 + dim]
         if abs(n[0]) < 0.5 or abs(n[dim - 1]) < 1e-12:
-            continue                       # not an end wall, or a vertical one
-        x_face = P[0] - (zs - P[dim - 1]) * n[dim - 1] / n[0]
-        x_ref = lo if n[0] > 0 else hi
-        if abs((P[0] - (z1 - P[dim - 1]) * n[dim - 1] / n[0]) - x_ref) > 1e-9:
-            continue                       # this plane does not bound the fluid at the still level
-        # the segment from the vertical to the face at each level, signed so that fluid
-        # beyond the vertical counts positive: lo side [x_face, lo], hi side [hi, x_face]
-        a, b = (x_face, np.full_like(x_face, lo)) if n[0] > 0 else (np.full_like(x_face, hi), x_face)
-        seg = b - a                                             # signed length per level
-        pts = (a[:, None] + seg[:, None] * u[None, :]).ravel()  # midpoints along each segment
-        wts = (np.repeat(seg, WEDGE_POINTS) / WEDGE_POINTS) * (z1 - z0) / WEDGE_LEVELS
-        corr += _folded_weights(pts, c[:, None], half_width, lo, hi) @ wts
-    return corr
+            continue                         # not an end wall, or a vertical one
+        slope = n[dim - 1] / n[0]
+        x_s = P[0] - (z_s - P[dim - 1]) * slope
+        if n[0] > 0 and abs(x_s - lo) < 1e-12:
+            lo_z = P[0] - (z - P[dim - 1]) * slope
+        elif n[0] < 0 and abs(x_s - hi) < 1e-12:
+            hi_z = P[0] - (z - P[dim - 1]) * slope
+    return lo_z, hi_z
 
 
 def column_heights(sim, centres, half_width):
     """Water column height (m, above the tank floor) at each of ``centres`` (m), hat-weighted
-    with half-width ``half_width`` (m), folded at the end walls (an inclined wall at the
-    vertical through its still-water line, less the wedge under its face)."""
+    with half-width ``half_width`` (m), folded at the end walls (at an inclined wall, at its
+    face at each particle's height)."""
     pt = sim.particles
     xs = pt.x[:, 0]
     vol = sim.mass / pt.rho
-    lo, hi = wall_extent(sim)
+    lo, hi = _fold_lines(sim, pt.x[:, -1])
     c = np.asarray(centres, dtype=float)
     out = np.empty(len(c))
     # chunk over centres to bound memory (N x centres weights)
     for k0 in range(0, len(c), 64):
         ck = c[k0:k0 + 64, None]
-        out[k0:k0 + 64] = _folded_weights(xs, ck, half_width, lo, hi) @ vol
-    out -= _wedge_correction(sim, c, half_width, lo, hi) * sim.scene.width   # (1 in 2-D)
+        w = (_hat(xs[None, :] - ck, half_width) + _hat(2 * lo - xs[None, :] - ck, half_width)
+             + _hat(2 * hi - xs[None, :] - ck, half_width))
+        out[k0:k0 + 64] = w @ vol
     return out / sim.scene.width + sim.scene.tank_lo[-1]
 
 

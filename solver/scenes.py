@@ -412,7 +412,7 @@ def _absorbing(absorption, signal, wm, paddle, depth, period, stroke, max_speed,
     check_range("max_accel", amax, 0, lo_open=True)
     mot = wavegen.Absorbing(amp, vmax, amax, kind=wm.kind, target=signal, depth=depth,
                             paddle=paddle, gain=gain, drift_time=drift, control_dt=cdt,
-                            level_time=level_time, gauge_dx=opts.get("gauge_dx", 0.0),
+                            level_time=level_time, gauge_dx=opts.get("gauge_dx"),
                             gauge_width_dx=opts.get("gauge_width_dx", 4.0))
     return mot, amp
 

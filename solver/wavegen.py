@@ -370,6 +370,14 @@ def shallow_absorption_gain(paddle, depth, g=theory.G):
     return math.sqrt(g / depth) * kd / wavemakers.get(paddle).transfer(kd)
 
 
+# the absorber's default gauge distance from the paddle's face, in depths: a flap's face carries
+# its own near field (the evanescent modes, strongest where its top moves most), which the
+# far-field gain answers as if it were an incoming wave; d/5 out it has decayed. Chosen on the
+# reflection run of docs/results.md ("Active absorption at a flap"): flap at d/10 0 / 1 / 2 / 3 dx
+# out 11.2 / 7.2 / 1.4 / 3.7 %, at d/20 2 / 4 dx 5.7 / 2.8 %; a piston 0 / 1 / 2 dx 5.2 / 5.9 / 8.1 %
+GAUGE_DEPTHS = {"piston": 0.0, "flap": 0.2}
+
+
 @dataclass
 class Absorbing(Commanded):
     """Active wave absorption at the paddle (AWAS): the paddle's SWL velocity is commanded
@@ -377,8 +385,11 @@ class Absorbing(Commanded):
 
         u = V_target(t + control_dt) + G (eta_target(t) - eta_measured(t)) - (X - X_target) / drift_time
 
-    eta_measured is the water column height at the paddle's face (``gauge_dx`` dx in front
-    of it, hat-weighted over +-``gauge_width_dx`` dx, folded at the wall) minus its still
+    eta_measured is the water column height in front of the paddle's face (``gauge_dx`` dx
+    out; by default ``GAUGE_DEPTHS`` of the depth, 0 for other wavemakers: at the face for a
+    piston, d/5 out for a
+    flap, whose own near field at its face the far-field gain would otherwise answer;
+    hat-weighted over +-``gauge_width_dx`` dx, folded at the wall) minus its still
     level: two cascaded running means over ``level_time`` s, a second-order high-pass that
     passes the waves (phase error ~ 1/(w level_time)^2, 2.5 % at one period) and removes
     the still level, its slow settling and the SPH surface's low-frequency noise, which the
@@ -399,7 +410,7 @@ class Absorbing(Commanded):
     drift_time: float = 2.0
     control_dt: float = 0.02
     level_time: float = 1.0
-    gauge_dx: float = 0.0
+    gauge_dx: float = None
     gauge_width_dx: float = 4.0
     _next: float = field(default=0.0, repr=False)
     _level: float = field(default=None, repr=False)
@@ -418,7 +429,8 @@ class Absorbing(Commanded):
         check_range("drift_time", self.drift_time, 0)
         check_range("control_dt", self.control_dt, 1e-4, 1.0)
         check_range("level_time", self.level_time, self.control_dt)
-        check_range("gauge_dx", self.gauge_dx, 0, 20)
+        if self.gauge_dx is not None:
+            check_range("gauge_dx", self.gauge_dx, 0, 20)
         check_range("gauge_width_dx", self.gauge_width_dx, 1, 20)
 
     def reset(self, t=0.0):
@@ -442,8 +454,9 @@ class Absorbing(Commanded):
         from .diagnostics import column_heights, wall_extent
         x_face = wall_extent(sim)[0]
         dxp = sim.scene.dx
-        h = float(column_heights(sim, [x_face + self.gauge_dx * dxp],
-                                 self.gauge_width_dx * dxp)[0])
+        off = (GAUGE_DEPTHS.get(self.paddle, 0.0) * self.depth if self.gauge_dx is None
+               else self.gauge_dx * dxp)
+        h = float(column_heights(sim, [x_face + off], self.gauge_width_dx * dxp)[0])
         if self._level is None:
             self._level = self._level2 = h
             self._xerr = 0.0

@@ -127,10 +127,10 @@ def test_linear_backend_follows_sph(policy):
 
 
 def test_linear_backend_follows_sph_at_a_flap():
-    """The same with a flap and the tuned absorber: the return within 3 % (measured 0.2 %;
-    6.6 % before the surface bins took the wedge under the flap's face out of the column,
-    which read the flap's own tilt as an elevation next to it) and the mode within 8 % rms
-    (5.9 %)."""
+    """The same with a flap and the tuned absorber: the return within 3 % (measured 0.3 %;
+    6.6 % before the surface bins folded each particle at the flap's face at its own height:
+    folded at the vertical, they read the flap's own tilt as an elevation next to it) and the
+    mode within 8 % rms (5.6 %)."""
     opts = {"mode": 1, "amplitude": 0.02}
     a_sph, r_sph, _ = _traces("sph", TunedAbsorber, 30, opts, paddle="flap")
     a_lin, r_lin, _ = _traces("linear", TunedAbsorber, 30, opts, paddle="flap")

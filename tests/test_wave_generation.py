@@ -109,9 +109,10 @@ def test_active_absorption_removes_the_reflection(reflection_runs):
 
 
 def test_active_absorption_at_a_flap(reflection_runs):
-    """The same incident waves absorbed by a flap (its gain and gauge in still-water-level
-    units): reflection below 10 % (measured 4.2 %; 80 % before the surface gauge took the wedge
-    under the flap's face out of the column, when the absorber chased its own tilt)."""
+    """The same incident waves absorbed by a flap (its gain in still-water-level units, its
+    gauge d/5 out of the face's near field): reflection below 10 % (measured 1.4 %; 11.2 %
+    with the gauge at the face; 80 % before the surface gauge folded each particle at the
+    face at its own height, when the absorber chased its own tilt)."""
     _, wall = reflection_runs
     flap = validation.awas_reflection(absorb=True, paddle="flap", dx=0.03, scheme=FAST)
     assert flap["kr"] < 0.10

@@ -65,51 +65,104 @@ def test_surface_follows_a_known_displacement():
     assert np.argmax(h1 - h0) == 30
 
 
-def _flap_tank(theta, dx=0.001, depth=0.3, length=1.2):
-    """A still tank whose x = 0 wall is a flap hinged on the floor, turned by theta (rad,
-    > 0 leaning into the fluid), with a fine square lattice filling exactly the fluid
-    region (right of the face, below the still level): a stand-in for a Simulation with the
-    attributes ``column_heights`` reads."""
+def _flap_tank(theta, dx=0.001, depth=0.3, length=1.2, rows="face", side="lo", dim=2,
+               width=0.02):
+    """A still tank whose x = 0 wall (``side="lo"``; or the x = length wall, "hi") is a flap
+    hinged on the floor, turned by theta (rad, > 0 leaning into the fluid), filled to the
+    still level by a square lattice of spacing dx: rows that start dx/2 from the face at
+    each height, as SPH particles sit along a wall (``rows="face"``), or a regular lattice cut
+    by the face ("grid"). A stand-in for a Simulation with the attributes ``column_heights``
+    reads (2-D, or 3-D with ``width`` across)."""
     from types import SimpleNamespace
 
     from solver.walls import N0, NCOL, P0
-    xs = np.arange(0.5 * dx - 0.05, length, dx)
     zs = np.arange(0.5 * dx, depth, dx)
-    X, Z = np.meshgrid(xs, zs, indexing="ij")
-    keep = (X > Z * np.tan(theta)) & (X < length)
-    x = np.column_stack([X[keep], Z[keep]])
+    t = np.tan(theta)
+    pts = []
+    for z in zs:
+        if side == "lo":
+            f = z * t
+            xs = (np.arange(f + 0.5 * dx, length, dx) if rows == "face" else
+                  np.arange(0.5 * dx - 0.05, length, dx))
+            xs = xs[(xs > f) & (xs < length)]
+        else:
+            f = length - z * t
+            xs = (np.arange(f - 0.5 * dx, 0.0, -dx) if rows == "face" else
+                  np.arange(0.5 * dx, length + 0.05, dx))
+            xs = xs[(xs < f) & (xs > 0.0)]
+        pts += [(x, z) for x in xs]
+    x2 = np.array(pts)
+    ys = np.arange(0.5 * dx, width, dx) if dim == 3 else None
+    if dim == 3:
+        x = np.array([(a, y, b) for a, b in x2 for y in ys])
+    else:
+        x = x2
     planes = np.zeros((3, NCOL))
-    planes[0, N0:N0 + 2] = (np.cos(theta), -np.sin(theta))     # the flap through (0, 0)
-    planes[1, N0 + 1] = 1.0                                      # the floor
-    planes[2, P0], planes[2, N0] = length, -1.0                  # the far wall
-    scene = SimpleNamespace(width=1.0, tank_lo=np.array([-0.1, 0.0]),
-                            tank_hi=np.array([length, 0.5]), depth=depth, dx=dx)
+    c, sn = np.cos(theta), np.sin(theta)
+    if side == "lo":
+        planes[0, N0], planes[0, N0 + dim - 1] = c, -sn            # the flap through (0, 0)
+        planes[2, P0], planes[2, N0] = length, -1.0                 # the far wall
+    else:
+        planes[0, N0] = 1.0                                         # the x = 0 wall
+        planes[2, P0], planes[2, N0], planes[2, N0 + dim - 1] = length, -c, -sn
+    planes[1, N0 + dim - 1] = 1.0                                   # the floor
+    lo = np.array([-0.1] + [0.0] * (dim - 1))
+    hi = np.array([length + 0.1] + ([width] if dim == 3 else []) + [0.5])
+    scene = SimpleNamespace(width=width if dim == 3 else 1.0, tank_lo=lo, tank_hi=hi,
+                            depth=depth, dx=dx)
     rho0 = 1000.0
     return SimpleNamespace(particles=SimpleNamespace(x=x, rho=np.full(len(x), rho0)),
-                           mass=rho0 * dx * dx, dim=2, scene=scene,
+                           mass=rho0 * dx ** dim, dim=dim, scene=scene,
                            walls=SimpleNamespace(planes=planes))
 
 
-@pytest.mark.parametrize("theta", [0.03, -0.03, 0.1])
-def test_still_water_at_a_tilted_flap_reads_flat(theta):
+def _vertical_fold(sim, centres, b):
+    """The reading folded at the verticals through the walls' still-water lines (the fold
+    before session 18), for the tests' can-fail checks."""
+    from solver import diagnostics as D
+    lo, hi = D.wall_extent(sim)
+    xs = sim.particles.x[:, 0]
+    vol = sim.mass / sim.particles.rho
+    w = (D._hat(xs[None, :] - centres[:, None], b) + D._hat(2 * lo - xs[None, :] - centres[:, None], b)
+         + D._hat(2 * hi - xs[None, :] - centres[:, None], b))
+    return w @ vol / sim.scene.width + sim.scene.tank_lo[-1]
+
+
+@pytest.mark.parametrize("theta,dx,side,dim", [
+    (0.03, 0.03, "lo", 2), (-0.03, 0.03, "lo", 2), (0.1, 0.015, "lo", 2),
+    (0.03, 0.03, "hi", 2), (-0.1, 0.015, "hi", 2), (0.03, 0.03, "lo", 3)])
+def test_still_water_at_a_tilted_flap_reads_flat(theta, dx, side, dim):
     """Still water against a flap turned by theta (its still-water line displaced
-    X = d tan(theta), 9 mm at 0.03 rad): every bin of the tank, those at the flap included,
-    reads the still level within the lattice's staircase along the face (measured 0.01 mm
-    at dx = 1 mm, 0.5 mm at 2 mm, 1 mm at 4 mm), where the fold at the vertical alone reads
-    the wedge under the face as a 36 mm elevation in the first bin (12 % of d): the
-    reading without the wedge correction is checked to be that far off, so the test can
-    fail."""
-    from solver.diagnostics import _wedge_correction, bin_half_width, wall_extent
-    d = 0.3
-    sim = _flap_tank(theta)
-    lo, hi = wall_extent(sim)
-    assert lo == pytest.approx(d * np.tan(theta), rel=1e-12)
-    edges = np.linspace(lo, 1.2, 33)
-    h = diagnostics.surface_heights(sim, edges)
-    assert np.max(np.abs(h - d)) < 2e-4 * d, np.max(np.abs(h - d)) / d
-    b = bin_half_width(sim, edges[1] - edges[0])
+    X = d tan(theta), 9 mm at 0.03 rad), particles in rows along its face as SPH puts them, at
+    the environments' resolutions: the 0.06 m bins over the flap's half of the tank and a
+    4 dx gauge at the face read the still level to round-off, the flap's bins included, because each particle is folded at
+    the face at its own height. Folded at the vertical through the still-water line (before
+    session 18) the first bin read the wedge under the face as 12-36 mm of elevation: checked,
+    so the test can fail."""
+    from solver import diagnostics as D
+    d, L = 0.3, 1.2
+    sim = _flap_tank(theta, dx=dx, side=side, dim=dim, width=3 * dx)
+    lo, hi = D.wall_extent(sim)
+    edges = np.arange(0.0, L + 1e-9, 0.06)
+    h = D.surface_heights(sim, edges)
+    # (rows that start dx/2 from the flap end off the lattice at the other wall: read the
+    # flap's half of the tank)
+    half = slice(0, len(h) // 2) if side == "lo" else slice(len(h) // 2, None)
+    assert np.max(np.abs(h[half] - d)) < 1e-9, np.max(np.abs(h[half] - d))
+    face = lo if side == "lo" else hi
+    assert D.column_heights(sim, [face], 4 * dx)[0] == pytest.approx(d, abs=1e-9)
     c = 0.5 * (edges[1:] + edges[:-1])
-    wedge = _wedge_correction(sim, c, b, lo, hi)
-    assert abs(wedge[0]) > 0.1 * d                             # the first bin's wedge reading
-    assert np.sign(wedge[0]) == np.sign(theta)
-    assert np.all(wedge[c > lo + 2 * b] == 0.0)                # nothing beyond the hat's reach
+    old = _vertical_fold(sim, c, D.bin_half_width(sim, 0.06))
+    end = 0 if side == "lo" else -1
+    assert abs(old[end] - d) > 0.01 and np.sign(old[end] - d) == np.sign(theta)
+
+
+def test_still_water_at_a_tilted_flap_on_a_cut_lattice():
+    """A regular 1 mm lattice cut by the face (rows not aligned with it) reads the still level
+    within the staircase's 0.1 mm in every 0.0375 m bin, at +-0.03 and 0.1 rad."""
+    from solver import diagnostics as D
+    for theta in (0.03, -0.03, 0.1):
+        sim = _flap_tank(theta, dx=0.001, rows="grid")
+        lo, _ = D.wall_extent(sim)
+        h = D.surface_heights(sim, np.linspace(lo, 1.2, 33))
+        assert np.max(np.abs(h - 0.3)) < 1e-4, (theta, np.max(np.abs(h - 0.3)))
