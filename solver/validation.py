@@ -10,7 +10,7 @@ import time
 
 import numpy as np
 
-from . import scenes, theory
+from . import scenes, theory, wavemakers
 from .checks import check_int, check_range
 from .diagnostics import dominant_period, front_position, harmonic_fit, martin_moyce, wave_height
 from .eos import SPRAY_DEFICIT
@@ -777,9 +777,11 @@ def awas_reflection(absorb=True, period=1.2, height=0.025, depth=0.3, dx=None, s
 
 
 def awas_generation(absorb=True, period=1.2, height=0.025, depth=0.3, dx=None, scheme=None,
-                    length=6.0, duration=60.0, absorption=None, window_periods=5):
+                    length=6.0, duration=60.0, absorption=None, window_periods=5,
+                    paddle="piston"):
     """Regular waves made in a closed flume (a reflecting far wall) by a paddle with or
-    without active absorption (docs/physics.md, "Active absorption"): the paddle's drift
+    without active absorption (docs/physics.md, "Active absorption"; ``paddle`` "piston" or
+    "flap", its position and stroke S at the still-water level): the paddle's drift
     (its mean position over ``window_periods`` periods, the largest over the run after the
     first window, over the first-order stroke S) and the waves it leaves in front of it
     (three gauges, Mansard & Funke: the outgoing and incoming heights over the last window,
@@ -795,23 +797,25 @@ def awas_generation(absorb=True, period=1.2, height=0.025, depth=0.3, dx=None, s
     from .diagnostics import GaugeArray, reflection_three_gauge
     dx = depth / 10 if dx is None else dx
     lam = theory.wavelength(period, depth)
-    S = theory.stroke_for_height("piston", height, period, depth)
+    S = theory.stroke_for_height(paddle, height, period, depth)
     x1 = max(0.6 * lam, 4 * depth)
     xs = np.array([x1, x1 + lam / 10, x1 + lam / 4])
     kw = dict(absorption=absorption or True) if absorb else {}
     sc = scenes.wave_machine(dim=2, dx=dx, depth=depth, length=length, absorber=False,
                              motion="sine", period=period, height=height, probes=(),
-                             scheme=scheme, **kw)
+                             scheme=scheme, paddle=paddle, **kw)
     sim, t0, n0 = _start(sc)
     gauges = GaugeArray(xs)
     px, pt = [], []
     spp = 40
+    wm = wavemakers.get(paddle)
     gauges.record(sim)
     while sim.time < duration - 1e-9:
         sim.advance(period / spp)
         gauges.record(sim)
         pt.append(sim.time)
-        px.append(sim.wall_state("paddle")[0])
+        off, vel = sim.wall_state("paddle")[:2]
+        px.append(wm.to_swl(off, vel, depth)[0])          # at the still-water level (m)
     pt, px = np.array(pt), np.array(px)
     w = window_periods * spp
     means = np.convolve(px, np.ones(w) / w, mode="valid")[w:]
