@@ -36,31 +36,6 @@ def _hat(u, b):
     return np.clip(1.0 - np.abs(u) / b, 0.0, None) / b
 
 
-def _fold_lines(sim, z):
-    """(lo, hi) arrays: where the end walls that bound the fluid at the still level
-    (``wall_extent``) cut each height z -- the per-particle fold lines. Vertical walls give
-    constants; an inclined one (a flap) follows its face."""
-    sc = sim.scene
-    dim = sim.dim
-    z_s = sc.depth if sc.depth is not None else 0.5 * (sc.tank_lo[-1] + sc.tank_hi[-1])
-    lo, hi = wall_extent(sim)
-    lo_z = np.full(z.shape, lo)
-    hi_z = np.full(z.shape, hi)
-    table = sim.walls.planes
-    for k in range(table.shape[0]):
-        P = table[k, P0:P0 + dim]
-        n = table[k, N0:N0 + dim]
-        if abs(n[0]) < 0.5 or abs(n[dim - 1]) < 1e-12:
-            continue                         # not an end wall, or a vertical one
-        slope = n[dim - 1] / n[0]
-        x_s = P[0] - (z_s - P[dim - 1]) * slope
-        if n[0] > 0 and abs(x_s - lo) < 1e-12:
-            lo_z = P[0] - (z - P[dim - 1]) * slope
-        elif n[0] < 0 and abs(x_s - hi) < 1e-12:
-            hi_z = P[0] - (z - P[dim - 1]) * slope
-    return lo_z, hi_z
-
-
 def column_heights(sim, centres, half_width):
     """Water column height (m, above the tank floor) at each of ``centres`` (m), hat-weighted
     with half-width ``half_width`` (m), folded at the end walls (at an inclined wall, at its
@@ -68,7 +43,7 @@ def column_heights(sim, centres, half_width):
     pt = sim.particles
     xs = pt.x[:, 0]
     vol = sim.mass / pt.rho
-    lo, hi = _fold_lines(sim, pt.x[:, -1])
+    lo, hi = wall_extent(sim, pt.x[:, -1])     # each particle's fold lines, at its height
     c = np.asarray(centres, dtype=float)
     out = np.empty(len(c))
     # chunk over centres to bound memory (N x centres weights)
@@ -112,12 +87,15 @@ def probe(sim, x, half_width=None):
 
 def wall_extent(sim, z=None):
     """(x_lo, x_hi): where the end walls (planes facing +x / -x) cut the height z (default the
-    still-water depth, else mid-tank), at the current time."""
+    still-water depth, else mid-tank), at the current time. ``z`` may be an array (then so
+    are x_lo and x_hi: an inclined wall's face at each height)."""
     sc = sim.scene
     dim = sim.dim
     if z is None:
         z = sc.depth if sc.depth is not None else 0.5 * (sc.tank_lo[-1] + sc.tank_hi[-1])
-    lo, hi = sc.tank_lo[0], sc.tank_hi[0]
+    scalar = np.ndim(z) == 0
+    z = np.asarray(z, dtype=float)
+    lo, hi = np.full(z.shape, sc.tank_lo[0]), np.full(z.shape, sc.tank_hi[0])
     table = sim.walls.planes
     for k in range(table.shape[0]):
         P = table[k, P0:P0 + dim]
@@ -126,10 +104,10 @@ def wall_extent(sim, z=None):
             continue
         xw = P[0] - (z - P[dim - 1]) * n[dim - 1] / n[0]
         if n[0] > 0:
-            lo = max(lo, xw)
+            lo = np.maximum(lo, xw)
         else:
-            hi = min(hi, xw)
-    return lo, hi
+            hi = np.minimum(hi, xw)
+    return (float(lo), float(hi)) if scalar else (lo, hi)
 
 
 def energy(sim):

@@ -720,8 +720,8 @@ def awas_reflection(absorb=True, period=1.2, height=0.025, depth=0.3, dx=None, s
     """The reflection coefficient of the paddle at x = 0 (docs/physics.md, "Active
     absorption"): a sine piston in place of the far wall sends regular waves toward it; with
     ``absorb`` the paddle (``paddle``, "piston" or "flap") is an active absorber
-    (``motion="absorb"``), else it stays still (a wall). Three gauges a wavelength and more in front of it (Mansard & Funke spacing:
-    x12 = L/10, x13 = L/4) separate the wave coming in from the one going out, over
+    (``motion="absorb"``), else it stays still (a wall). Three gauges a wavelength and more
+    in front of it (Mansard & Funke spacing: x12 = L/10, x13 = L/4) separate the wave coming in from the one going out, over
     ``n_periods`` periods once the reflection has formed and before the far paddle's
     re-reflection returns.
 

@@ -387,9 +387,8 @@ class Absorbing(Commanded):
 
     eta_measured is the water column height in front of the paddle's face (``gauge_dx`` dx
     out; by default ``GAUGE_DEPTHS`` of the depth, 0 for other wavemakers: at the face for a
-    piston, d/5 out for a
-    flap, whose own near field at its face the far-field gain would otherwise answer;
-    hat-weighted over +-``gauge_width_dx`` dx, folded at the wall) minus its still
+    piston, d/5 out for a flap, whose own near field at its face the far-field gain would
+    otherwise answer; hat-weighted over +-``gauge_width_dx`` dx, folded at the wall) minus its still
     level: two cascaded running means over ``level_time`` s, a second-order high-pass that
     passes the waves (phase error ~ 1/(w level_time)^2, 2.5 % at one period) and removes
     the still level, its slow settling and the SPH surface's low-frequency noise, which the
