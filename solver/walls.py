@@ -367,6 +367,34 @@ def _near_planes(planes, x, dim, H):
 
 
 @njit(cache=True, inline="always")
+def tangential_gradient_terms(walls, kern, xi, d0, d1, d2, dim):
+    """The ghost regions' pressure continued with a dynamic gradient as well: for each plane
+    within H, ``Psit(s) (d - (d.n) n)``, where ``d = -grad p_i / rho_i - g e_z`` is the part
+    of the particle's (estimated) pressure gradient that the hydrostatic continuation of
+    ``plane_terms`` leaves out. Only the tangential part: the normal part is the wall's
+    (Neumann) condition, which ``plane_terms`` already imposes. Returns (ax, ay, az)."""
+    planes = walls.planes
+    tabs = walls.tabs
+    H = kern.H
+    ax = 0.0
+    ay = 0.0
+    az = 0.0
+    for kp in range(planes.shape[0]):
+        s = signed_distance(planes, kp, xi, dim)
+        if not (s < H):
+            continue
+        n0 = planes[kp, N0]
+        n1 = planes[kp, N0 + 1]
+        n2 = planes[kp, N0 + 2]
+        dn = d0 * n0 + d1 * n1 + d2 * n2
+        ps = table_lookup(tabs, PSIT, s, H)
+        ax += ps * (d0 - dn * n0)
+        ay += ps * (d1 - dn * n1)
+        az += ps * (d2 - dn * n2)
+    return ax, ay, az
+
+
+@njit(cache=True, inline="always")
 def plane_terms(walls, kern, xi, vi0, vi1, vi2, rho_i, pr2_i, p_i, g, visc, dim):
     """All wall terms of one particle at ``xi`` (velocity vi, density rho_i, p_i/rho_i^2 =
     pr2_i, pressure p_i), summed over the planes within the support H, with the corner

@@ -23,16 +23,23 @@ RIEMANN_FLOOR = {"dissipation": "riemann", "riemann_floor": 0.02}
 # compression against 15.4 % with the preset; bound 20 %) and a still tank (0.0045 m/s)
 FAST_RENORM = dict(FAST, diffusion_correction="renormalised")
 RENORM_CASES = ("bang_bang_wall", "flap_large_angle", "still_tank_coarse")
+# the fast preset with the walls' renormalised horizontal pressure gradient (an option,
+# docs/results.md "The walls' horizontal pressure gradient"): the walls driven hard, the
+# flap's hinge and a coarse still tank (all 30 cases pass with it; these three in the suite)
+FAST_PGRAD = dict(FAST, wall_pressure_gradient="renormalised")
+PGRAD_CASES = ("bang_bang_wall", "flap_large_angle", "still_tank_coarse")
 CASES = ([(name, None) for name in sorted(validation.HARD_CASES)]
          + [(name, RIEMANN) for name in sorted(validation.HARD_CASES)
             if not name.startswith("still_tank")]
          + [(name, FAST) for name in FAST_CASES] + [("still_tank", RIEMANN_FLOOR)]
-         + [(name, FAST_RENORM) for name in RENORM_CASES])
+         + [(name, FAST_RENORM) for name in RENORM_CASES]
+         + [(name, FAST_PGRAD) for name in PGRAD_CASES])
 
 
 def _label(scheme):
     return {None: "artificial", id(RIEMANN): "riemann", id(RIEMANN_FLOOR): "riemann-floor",
-            id(FAST): "fast", id(FAST_RENORM): "fast-renormalised"}[None if scheme is None
+            id(FAST): "fast", id(FAST_RENORM): "fast-renormalised",
+            id(FAST_PGRAD): "fast-wall-gradient"}[None if scheme is None
                                                                      else id(scheme)]
 
 

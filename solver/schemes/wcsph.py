@@ -58,7 +58,8 @@ from ..eos import (EOS, density_from_pressure, floored_pressure, hydrostatic_den
                    tension_floor)
 from ..kernels import kernel_f, kernel_lap, kernel_w
 from ..neighbors import colour_slabs, slab_range
-from ..walls import LAM, VISC_EPS, collide_one, plane_terms, table_lookup
+from ..walls import (LAM, VISC_EPS, collide_one, plane_terms, table_lookup,
+                     tangential_gradient_terms)
 from .base import (N_STATS, S_ABSORBED, S_AMAX, S_BAD, S_IMPULSE_WORK, S_NHIT, S_VMAX,
                    S_WALL_POWER, CompiledCall, SchemeSettings, TimeStep, acoustic_limit,
                    body_force_limit, smallest_limit, viscous_limit)
@@ -68,12 +69,13 @@ FASTMATH = {'nsz', 'arcp', 'contract', 'afn', 'reassoc'}
 WALL_ALPHA_MIN = 0.02   # the walls' artificial viscosity is at least this (damps wall chatter)
 
 # the arrays the passes read and write, in storage (cell) order
-Fluid = namedtuple("Fluid", "x v rho p a drho inv_rho hyd pr2 wall_power grad gm")
+Fluid = namedtuple("Fluid", "x v rho p a drho inv_rho hyd pr2 wall_power grad gm pgrad pgm")
 # the scheme's constants as the passes read them (SI units)
 Params = namedtuple("Params", "h mass rho0 g c0 gamma eos alpha nu delta wall_alpha p_min "
-                              "c_R s_min lam_smin riemann_eta riemann_floor renormalised")
+                              "c_R s_min lam_smin riemann_eta riemann_floor renormalised wall_pgrad")
 DISSIPATIONS = ("artificial", "riemann")
 DIFFUSION_CORRECTIONS = ("hydrostatic", "renormalised")
+WALL_PRESSURE_GRADIENTS = ("hydrostatic", "renormalised")   # WCSPH.wall_pressure_gradient
 # a particle's renormalisation matrix M (the identity in a full support) is trusted when it is
 # not nearly flat, det M > RENORM_ISOTROPY (tr M / dim)^dim, and not nearly empty, tr M / dim >
 # RENORM_FILL; otherwise (spray, a string of particles) the hydrostatic gradient stands in.
@@ -122,6 +124,20 @@ class WCSPH(SchemeSettings):
         including a wave's dynamic pressure near the free surface; one more pair pass a
         step). A particle whose renormalisation matrix is nearly flat or empty (spray;
         ``RENORM_ISOTROPY``, ``RENORM_FILL``) keeps the hydrostatic gradient.
+    wall_pressure_gradient : str
+        How the walls continue the pressure into their ghost half-spaces (``solver.walls``):
+        "hydrostatic" (default; p_i plus the hydrostatic gradient, Adami et al. 2012) or
+        "renormalised": the *horizontal* part of the gradient is the particle's own
+        renormalised pressure gradient (the last force pass's, Randles & Libersky 1996, one
+        step late) instead of hydrostatic zero, so a particle within H of a wall feels the
+        whole horizontal pressure gradient of a wave, not only the part its cut support keeps
+        (``walls.tangential_gradient_terms``: Psit(s) times the tangential part). At the
+        floor under waves, at the side walls of a narrow 3-D channel and at a flap's face
+        this is most of the gradient that drives the flow. The vertical part stays
+        hydrostatic: at a vertical wall its estimate is biased near the surface (+0.45 m/s^2
+        in a still d/10 tank) and at the floor's corners (+0.27), and continuing it tripled
+        sloshing mode 1's damping (docs/results.md, "The walls' horizontal pressure
+        gradient"). Costs one more accumulation in the force pass.
     riemann_floor : float
         A linear floor under the limiter, beta >= ``riemann_floor`` c0 (0-1; default 0, the
         limiter of Zhang et al.): the quadratic dissipation alone leaves particle-scale
@@ -140,6 +156,7 @@ class WCSPH(SchemeSettings):
     riemann_eta: float = 3.0
     riemann_floor: float = 0.0
     diffusion_correction: str = "hydrostatic"
+    wall_pressure_gradient: str = "hydrostatic"
 
     name = "wcsph"
 
@@ -157,6 +174,8 @@ class WCSPH(SchemeSettings):
         check_range("riemann_eta", self.riemann_eta, 0.1, 100)
         check_range("riemann_floor", self.riemann_floor, 0, 1)
         check_choice("diffusion_correction", self.diffusion_correction, DIFFUSION_CORRECTIONS)
+        check_choice("wall_pressure_gradient", self.wall_pressure_gradient,
+                     WALL_PRESSURE_GRADIENTS)
         if self.diffusion_correction == "renormalised" and (self.density == "summation"
                                                             or self.delta == 0):
             raise ValueError("diffusion_correction='renormalised' corrects the delta-SPH "
@@ -210,12 +229,21 @@ class WCSPHStep(TimeStep):
         if renorm:      # the force pass leaves grad for the next step's continuity pass
             self.carried = WCSPHStep.carried + ("grad",)
             self.saved = WCSPHStep.saved + ("grad",)
+        wall_pgrad = settings.wall_pressure_gradient == "renormalised"
+        # the renormalised pressure gradient the walls continue into their ghost regions
+        # (the last force pass's; hydrostatic before the first) and its accumulators
+        self.pgrad = np.zeros((n if wall_pgrad else 0, dim))
+        self.pgm = np.zeros((n if wall_pgrad else 0, dim + (3 if dim == 2 else 6)))
+        if wall_pgrad:
+            self.pgrad[:, dim - 1] = -ph.rho0 * ph.g
+            self.carried = self.carried + ("pgrad",)
+            self.saved = self.saved + ("pgrad",)
         self.params = Params(sc.h, sim.mass, ph.rho0, ph.g, self.c0, settings.gamma, self._eos,
                              settings.alpha, ph.nu, settings.delta,
                              max(settings.alpha, WALL_ALPHA_MIN), p_min, settings.c_R,
                              sim.s_min, table_lookup(sim.walls.tabs, LAM, sim.s_min, sim.H),
                              settings.riemann_eta if settings.dissipation == "riemann" else 0.0,
-                             settings.riemann_floor * self.c0, renorm)
+                             settings.riemann_floor * self.c0, renorm, wall_pgrad)
         self.speed_limit = self.c0
         self.speed_limit_reason = (f"exceeds the sound speed c0={self.c0:.3g} m/s (the weakly "
                                    f"compressible model broke down)")
@@ -224,7 +252,8 @@ class WCSPHStep(TimeStep):
         sa = sim.scheme_arrays()
         # the arrays are updated in place (never reallocated), so the tuples are built once
         self._fluid = Fluid(sa.x, sa.v, sa.rho, sa.p, self.a, self.drho, self.inv_rho,
-                            self.hyd, self.pr2, self.wall_power, self.grad, self.gm)
+                            self.hyd, self.pr2, self.wall_power, self.grad, self.gm,
+                            self.pgrad, self.pgm)
         self._x_ref = sa.x_ref
 
     def fluid(self):
@@ -439,7 +468,7 @@ def renormalise_one(grad, gm, hyd_i, dim, i):
 
 
 @njit(cache=True, inline="always")
-def prepare_forces_one(rho, p, inv_rho, pr2, a, grad, gm, dim, i):
+def prepare_forces_one(rho, p, inv_rho, pr2, a, grad, gm, dim, i, pgm):
     """The force pass's inputs for particle i: inv_rho = 1/rho, pr2 = p/rho^2, a = 0 (and
     the renormalised gradient's accumulators, where used, 0).
     (Arrays, not the Fluid tuple: parfors lost stores through tuple fields in a prange.)"""
@@ -451,6 +480,9 @@ def prepare_forces_one(rho, p, inv_rho, pr2, a, grad, gm, dim, i):
     if gm.shape[0] > 0:
         for c in range(gm.shape[1]):
             gm[i, c] = 0.0
+    if pgm.shape[0] > 0:
+        for c in range(pgm.shape[1]):
+            pgm[i, c] = 0.0
 
 
 @njit(cache=True, parallel=True)
@@ -465,12 +497,13 @@ def update_density_pressure(fl, prm, dt, dim):
     a = fl.a
     grad = fl.grad
     gm = fl.gm
+    pgm = fl.pgm
     eos, rho0, c0, gamma, p_min = prm.eos, prm.rho0, prm.c0, prm.gamma, prm.p_min
     for i in prange(rho.shape[0]):
         r = rho[i] + dt * drho[i]
         rho[i] = r
         p[i] = floored_pressure(eos, r, rho0, c0, gamma, p_min)
-        prepare_forces_one(rho, p, inv_rho, pr2, a, grad, gm, dim, i)
+        prepare_forces_one(rho, p, inv_rho, pr2, a, grad, gm, dim, i, pgm)
 
 
 @njit(cache=True, parallel=True)
@@ -483,10 +516,11 @@ def pressure_prepare(fl, prm, dim):
     a = fl.a
     grad = fl.grad
     gm = fl.gm
+    pgm = fl.pgm
     eos, rho0, c0, gamma, p_min = prm.eos, prm.rho0, prm.c0, prm.gamma, prm.p_min
     for i in prange(rho.shape[0]):
         p[i] = floored_pressure(eos, rho[i], rho0, c0, gamma, p_min)
-        prepare_forces_one(rho, p, inv_rho, pr2, a, grad, gm, dim, i)
+        prepare_forces_one(rho, p, inv_rho, pr2, a, grad, gm, dim, i, pgm)
 
 
 @njit(cache=True, parallel=True, fastmath=FASTMATH)
@@ -529,6 +563,10 @@ def force_pass(fl, nb, kern, walls, prm, dim):
     renorm = prm.renormalised
     grad = fl.grad
     gm = fl.gm
+    # the renormalised pressure gradient for the walls' ghost regions (read lagged, rewritten)
+    wpg = prm.wall_pgrad
+    pgrad = fl.pgrad
+    pgm = fl.pgm
     for colour in range(2):
         for k in prange(colour_slabs(slab, colour)):
             lo, hi = slab_range(slab, colour, k)
@@ -554,6 +592,16 @@ def force_pass(fl, nb, kern, walls, prm, dim):
                 m02 = 0.0
                 m12 = 0.0
                 m22 = 0.0
+                pg0 = 0.0
+                pg1 = 0.0
+                pg2 = 0.0
+                pm00 = 0.0
+                pm01 = 0.0
+                pm11 = 0.0
+                pm02 = 0.0
+                pm12 = 0.0
+                pm22 = 0.0
+                pi_ = p[i]
                 for jj in range(nnbr[i]):
                     j = nbr[i, jj]
                     r0 = xi0 - x[j, 0]
@@ -631,9 +679,58 @@ def force_pass(fl, nb, kern, walls, prm, dim):
                             gm[j, 6] += vol_i * q02
                             gm[j, 7] += vol_i * q12
                             gm[j, 8] += vol_i * q22
+                    if wpg:
+                        # V_j (p_j - p_i) grad_i W_ij and V_j F r_ij (x) r_ij, and j's
+                        vj = m * inv_rho[j]
+                        dfp = -f * (p[j] - pi_)
+                        q00 = f * r0 * r0
+                        q01 = f * r0 * r1
+                        q11 = f * r1 * r1
+                        pg0 += vj * dfp * r0
+                        pg1 += vj * dfp * r1
+                        pm00 += vj * q00
+                        pm01 += vj * q01
+                        pm11 += vj * q11
+                        pgm[j, 0] += vol_i * dfp * r0
+                        pgm[j, 1] += vol_i * dfp * r1
+                        pgm[j, dim] += vol_i * q00
+                        pgm[j, dim + 1] += vol_i * q01
+                        pgm[j, dim + 2] += vol_i * q11
+                        if dim == 3:
+                            q02 = f * r0 * r2
+                            q12 = f * r1 * r2
+                            q22 = f * r2 * r2
+                            pg2 += vj * dfp * r2
+                            pm02 += vj * q02
+                            pm12 += vj * q12
+                            pm22 += vj * q22
+                            pgm[j, 2] += vol_i * dfp * r2
+                            pgm[j, 6] += vol_i * q02
+                            pgm[j, 7] += vol_i * q12
+                            pgm[j, 8] += vol_i * q22
                 _, wx, wy, wz, pw, _ = plane_terms(walls, kern, x[i], vi0, vi1, vi2, rhoi,
                                                    pi_r2, p[i], g, visc_w, dim)
                 wall_power[i] = m * pw
+                if wpg:
+                    # the horizontal part of -grad p / rho from the last pass's renormalised
+                    # gradient (its vertical part stays hydrostatic: the class docstring)
+                    ir = inv_rho[i]
+                    d0 = -pgrad[i, 0] * ir
+                    d1 = (-pgrad[i, 1] * ir) if dim == 3 else 0.0
+                    tx, ty, tz = tangential_gradient_terms(walls, kern, x[i], d0, d1, 0.0, dim)
+                    wx += tx
+                    wy += ty
+                    wz += tz
+                    pgm[i, 0] += pg0
+                    pgm[i, 1] += pg1
+                    pgm[i, dim] += pm00
+                    pgm[i, dim + 1] += pm01
+                    pgm[i, dim + 2] += pm11
+                    if dim == 3:
+                        pgm[i, 2] += pg2
+                        pgm[i, 6] += pm02
+                        pgm[i, 7] += pm12
+                        pgm[i, 8] += pm22
                 a_out[i, 0] += ax + wx
                 a_out[i, 1] += ay + wy
                 if dim == 3:
@@ -655,6 +752,9 @@ def force_pass(fl, nb, kern, walls, prm, dim):
         for i in prange(x.shape[0]):
             renormalise_one(grad, gm, hydrostatic_density_gradient(eos, rho[i], rho0, c0, gamma, g),
                             dim, i)
+    if wpg:
+        for i in prange(x.shape[0]):
+            renormalise_one(pgrad, pgm, rho[i] * g, dim, i)
 
 
 @njit(cache=True, parallel=True)

@@ -1,0 +1,73 @@
+"""The walls' pressure continuation with the renormalised horizontal gradient
+(``WCSPH.wall_pressure_gradient="renormalised"``, ``walls.tangential_gradient_terms``)."""
+import numpy as np
+import pytest
+
+from solver import Simulation, scenes, validation
+from sph_gym.presets import PRESETS
+
+OPTION = {"wall_pressure_gradient": "renormalised"}
+
+
+def _floor_layer_accel(setting, a_x=0.5, dx=0.02):
+    """A 2-D tank at rest on its start lattice with the pressure hydrostatic plus a linear
+    horizontal part, p = p_hyd(z) - rho0 a_x (x - L/2): every particle should accelerate at
+    a_x along x. Returns the measured a_x of the particles within H of the floor (away from
+    the end walls and the surface), by their height, after two force evaluations (the first
+    leaves the gradient that the second's walls continue). The lattice is uniform while the
+    density follows the pressure, so the symmetric pressure sum misses 2 p / (rho c0^2) of
+    the gradient (8 % at the floor at c0 = 5 sqrt(g d)): c0 = 20 sqrt(g d) makes that 0.5 %."""
+    L, d = 1.0, 0.3
+    sc = scenes.hydrostatic_tank(dim=2, dx=dx, length=L, depth=d,
+                                 scheme={"c0_factor": 20.0, "wall_pressure_gradient": setting})
+    sim = Simulation(sc)
+    x = sim._x
+    rho0, g = sc.physics.rho0, sc.physics.g
+    p = rho0 * g * (d - x[:, 1]) - rho0 * a_x * (x[:, 0] - L / 2)
+    sim._rho[:] = sc.scheme.lattice_density(sc)(p)
+    sim._v[:] = 0.0
+    sim.scheme.evaluate()
+    sim.scheme.evaluate()
+    a = sim.scheme.a
+    sel = (x[:, 1] < sim.H) & (x[:, 0] > 0.3 * L) & (x[:, 0] < 0.7 * L)
+    z = np.round(x[sel, 1] / dx - 0.5).astype(int)
+    return np.array([a[sel, 0][z == k].mean() for k in np.unique(z)])
+
+
+def test_floor_layer_feels_the_whole_horizontal_gradient():
+    """With the renormalised continuation every row within H of the floor accelerates at the
+    imposed 0.5 m/s^2 within 2 % (each row's mean; 0.4954-0.4956 measured, as the bulk); with
+    the hydrostatic one the rows near the floor miss the part of the gradient beyond it (the
+    first row feels 74 % of it, the second 97 %), which shows the check can fail."""
+    ren = _floor_layer_accel("renormalised")
+    hyd = _floor_layer_accel("hydrostatic")
+    np.testing.assert_allclose(ren, 0.5, rtol=0.02)
+    assert np.min(hyd) < 0.5 * 0.9, hyd
+
+
+def test_narrow_channel_period_follows_the_dispersion_relation():
+    """Mode-1 standing wave in a 3-D channel 4 dx wide (d/10, settled start): every particle is
+    within H of a side wall, and with the hydrostatic continuation the period is 7 % long; the
+    renormalised one brings it within 4.5 % (+3.1 % measured; docs/results.md, "The walls'
+    horizontal pressure gradient")."""
+    hyd = validation.standing_wave(dim=3, dx=0.05, width=0.2)
+    ren = validation.standing_wave(dim=3, dx=0.05, width=0.2, scheme=OPTION)
+    assert hyd["value"] / hyd["reference"] - 1 > 0.05, hyd
+    assert abs(ren["value"] / ren["reference"] - 1) < 0.045, ren
+
+
+def test_sloshing_mode_1_at_the_fast_preset():
+    """The WaveAbsorb-v0 tank's mode 1 at the fast preset with the renormalised continuation:
+    the period within 1 % (+0.64 %; +1.3 % hydrostatic) and the damping ratio below 0.0012
+    over 12 periods (0.0007; 0.0018 hydrostatic): the floor's missing horizontal gradient was a
+    drag on the mode."""
+    r = validation.sloshing_damping(mode=1, dx=0.03,
+                                    scheme=dict(PRESETS["fast"]["scheme"], **OPTION),
+                                    n_periods=12)
+    assert r["period"] == pytest.approx(r["period_reference"], rel=0.01)
+    assert 0.0 < r["zeta"] < 0.0012, r["zeta"]
+
+
+def test_bad_setting_is_refused_by_name():
+    with pytest.raises(ValueError, match="wall_pressure_gradient"):
+        scenes.hydrostatic_tank(scheme={"wall_pressure_gradient": "linear"})
