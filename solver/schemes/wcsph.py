@@ -58,7 +58,7 @@ from ..eos import (EOS, density_from_pressure, floored_pressure, hydrostatic_den
                    tension_floor)
 from ..kernels import kernel_f, kernel_lap, kernel_w
 from ..neighbors import colour_slabs, slab_range
-from ..walls import (LAM, VISC_EPS, collide_one, plane_terms, table_lookup,
+from ..walls import (LAM, VISC_EPS, collide_one, plane_terms, signed_distance, table_lookup,
                      tangential_gradient_terms)
 from .base import (N_STATS, S_ABSORBED, S_AMAX, S_BAD, S_IMPULSE_WORK, S_NHIT, S_VMAX,
                    S_WALL_POWER, CompiledCall, SchemeSettings, TimeStep, acoustic_limit,
@@ -69,7 +69,8 @@ FASTMATH = {'nsz', 'arcp', 'contract', 'afn', 'reassoc'}
 WALL_ALPHA_MIN = 0.02   # the walls' artificial viscosity is at least this (damps wall chatter)
 
 # the arrays the passes read and write, in storage (cell) order
-Fluid = namedtuple("Fluid", "x v rho p a drho inv_rho hyd pr2 wall_power grad gm pgrad pgm")
+Fluid = namedtuple("Fluid", "x v rho p a drho inv_rho hyd pr2 wall_power grad gm pgrad pgm "
+                             "wall_near")
 # the scheme's constants as the passes read them (SI units)
 Params = namedtuple("Params", "h mass rho0 g c0 gamma eos alpha nu delta wall_alpha p_min "
                               "c_R s_min lam_smin riemann_eta riemann_floor renormalised wall_pgrad")
@@ -234,6 +235,7 @@ class WCSPHStep(TimeStep):
         # (the last force pass's; hydrostatic before the first) and its accumulators
         self.pgrad = np.zeros((n if wall_pgrad else 0, dim))
         self.pgm = np.zeros((n if wall_pgrad else 0, dim + (3 if dim == 2 else 6)))
+        self.wall_near = np.zeros(n if wall_pgrad else 0)   # 1: within H of a plane (scratch)
         if wall_pgrad:
             self.pgrad[:, dim - 1] = -ph.rho0 * ph.g
             self.carried = self.carried + ("pgrad",)
@@ -253,7 +255,7 @@ class WCSPHStep(TimeStep):
         # the arrays are updated in place (never reallocated), so the tuples are built once
         self._fluid = Fluid(sa.x, sa.v, sa.rho, sa.p, self.a, self.drho, self.inv_rho,
                             self.hyd, self.pr2, self.wall_power, self.grad, self.gm,
-                            self.pgrad, self.pgm)
+                            self.pgrad, self.pgm, self.wall_near)
         self._x_ref = sa.x_ref
 
     def fluid(self):
@@ -567,6 +569,16 @@ def force_pass(fl, nb, kern, walls, prm, dim):
     wpg = prm.wall_pgrad
     pgrad = fl.pgrad
     pgm = fl.pgm
+    near = fl.wall_near
+    if wpg:
+        # only a particle within H of a plane uses its gradient: pairs with neither skip it
+        planes = walls.planes
+        for i in prange(x.shape[0]):
+            q = 0.0
+            for kp in range(planes.shape[0]):
+                if signed_distance(planes, kp, x[i], dim) < H:
+                    q = 1.0
+            near[i] = q
     for colour in range(2):
         for k in prange(colour_slabs(slab, colour)):
             lo, hi = slab_range(slab, colour, k)
@@ -679,7 +691,7 @@ def force_pass(fl, nb, kern, walls, prm, dim):
                             gm[j, 6] += vol_i * q02
                             gm[j, 7] += vol_i * q12
                             gm[j, 8] += vol_i * q22
-                    if wpg:
+                    if wpg and near[i] + near[j] > 0.0:
                         # V_j (p_j - p_i) grad_i W_ij and V_j F r_ij (x) r_ij, and j's
                         vj = m * inv_rho[j]
                         dfp = -f * (p[j] - pi_)
@@ -754,7 +766,12 @@ def force_pass(fl, nb, kern, walls, prm, dim):
                             dim, i)
     if wpg:
         for i in prange(x.shape[0]):
-            renormalise_one(pgrad, pgm, rho[i] * g, dim, i)
+            if near[i] > 0.0:
+                renormalise_one(pgrad, pgm, rho[i] * g, dim, i)
+            else:       # (unused away from the walls: the hydrostatic gradient)
+                for d in range(dim - 1):
+                    pgrad[i, d] = 0.0
+                pgrad[i, dim - 1] = -rho[i] * g
 
 
 @njit(cache=True, parallel=True)
