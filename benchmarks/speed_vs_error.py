@@ -2,7 +2,8 @@
 base configuration: resolution (3 levels of dx), sound speed (c0 / v_ref = 5, 10, 20), kernel
 (Wendland vs the paper's Mueller set), equation of state (Tait vs the paper's linear form),
 density diffusion (delta-SPH on/off), laminar viscosity (off; water's 1e-6 m^2/s), the absorbing zone (on; off; off with a tank long
-enough that the reflection misses the measurement), 2-D vs 3-D where it applies, and the
+enough that the reflection misses the measurement), 2-D vs 3-D where it applies, the fast
+preset with and without the walls' renormalised horizontal pressure gradient, and the
 IISPH scheme (the large step) at the base and the coarse spacing.
 
     python benchmarks/speed_vs_error.py [--quick] [--out benchmarks/results]
@@ -49,6 +50,11 @@ def configs(quick):
             out.append((case, "laminar nu=1e-6", {"dx": b, "physics": {"nu": 1.0e-6}}))
             out.append((case, "fast preset", {"dx": dx_levels[case][0],
                                               "scheme": dict(FAST_SCHEME)}))
+            # the walls' renormalised horizontal pressure gradient on the fast preset
+            # (benchmarks/wall_pressure_gradient.py compares it case by case)
+            out.append((case, "fast preset, wall gradient",
+                        {"dx": dx_levels[case][0],
+                         "scheme": dict(FAST_SCHEME, wall_pressure_gradient="renormalised")}))
             out.append((case, "old fast preset", {"dx": dx_levels[case][0],
                                                   "scheme": {"c0_factor": 5.0, "alpha": 0.05}}))
             if case in ("piston", "flap"):     # an absorbing zone instead of a long tank

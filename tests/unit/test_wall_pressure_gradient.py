@@ -71,3 +71,32 @@ def test_sloshing_mode_1_at_the_fast_preset():
 def test_bad_setting_is_refused_by_name():
     with pytest.raises(ValueError, match="wall_pressure_gradient"):
         scenes.hydrostatic_tank(scheme={"wall_pressure_gradient": "linear"})
+
+
+def test_save_load_and_threads_are_exact(tmp_path):
+    """The gradient the walls read is a step old, so it is part of the saved state: a run
+    saved and loaded continues bit for bit, and the result is the same on 1 and 2 threads
+    (the accumulation is scattered slab by slab, like the other pair sums)."""
+    import numba
+    sc = scenes.wave_machine(dim=2, dx=0.03, length=1.5, paddle="flap",
+                             scheme=dict(PRESETS["fast"]["scheme"], **OPTION))
+    a = Simulation(sc)
+    a.advance(0.1)
+    p = tmp_path / "state.npz"
+    a.save(p)
+    a.advance(0.1)
+    b = Simulation.load(p)
+    b.advance(0.1)
+    np.testing.assert_array_equal(a.state.x, b.state.x)
+    np.testing.assert_array_equal(a.state.v, b.state.v)
+    n0 = numba.get_num_threads()
+    out = []
+    try:
+        for nt in (1, min(2, numba.config.NUMBA_NUM_THREADS)):
+            numba.set_num_threads(nt)
+            sim = Simulation(sc)
+            sim.advance(0.1)
+            out.append(sim.state.x)
+    finally:
+        numba.set_num_threads(n0)
+    np.testing.assert_array_equal(out[0], out[1])
