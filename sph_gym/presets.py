@@ -9,12 +9,18 @@ within 1 % of sqrt(g d) (the still-tank bound) and the hard cases stable: with t
 energy-consistent walls regular waves (kd 1.37) lose 1.5 % of their height per wavelength
 (~9 % with the old preset), arrive 3-4 % under Biesel three depths out, and sloshing mode 1
 damps with zeta 0.0018 (12 periods; docs/results.md, "Energy-consistent walls").
+Its time step is twice the solver's default (Courant number 0.8 instead of 0.4, session 19):
+at d/10 and c0 = 5 sqrt(g d) the halved step changed the linear absorber's WaveAbsorb-v0
+return by 0.2 %, the sloshing modes' damping and periods by the measurement's noise and the
+waves' loss from 1.53 to 1.75 % per wavelength, for 1.7-1.8x the env steps per second, and
+every hard case at this preset holds at 0.8 (docs/results.md, "The fast preset's time step";
+the scenes' own settings, c0 = 10 v_ref with impacts, do not: they keep 0.4).
 ``accurate``: for validation runs (d/30, c0 = 10 sqrt(g d); about 30x the cost).
 
 Each preset is the particle spacing over the depth and the scheme's settings (a dict for
 ``solver.schemes.scheme_from``)."""
 PRESETS = {
-    "fast": {"dx_over_depth": 1 / 10, "scheme": {"c0_factor": 5.0, "cfl": 0.4, "alpha": 0.005,
+    "fast": {"dx_over_depth": 1 / 10, "scheme": {"c0_factor": 5.0, "cfl": 0.8, "alpha": 0.005,
                                                   "delta": 0.05}},
     "accurate": {"dx_over_depth": 1 / 30, "scheme": {"c0_factor": 10.0, "cfl": 0.4, "alpha": 0.02}},
 }

@@ -23,7 +23,7 @@ from solver.motion import Commanded
     (scenes.standing_wave, {"mode": 0}, "mode"),
     (scenes.hydrostatic_tank, {"scheme": {"kernel": "gauss"}}, "kernel"),
     (scenes.hydrostatic_tank, {"scheme": {"eos": "ideal"}}, "eos"),
-    (scenes.hydrostatic_tank, {"scheme": {"cfl": 0.9}}, "cfl"),
+    (scenes.hydrostatic_tank, {"scheme": {"cfl": 1.5}}, "cfl"),
     (scenes.hydrostatic_tank, {"scheme": {"c_R": 1.5}}, "c_R"),
     (scenes.hydrostatic_tank, {"scheme": {"density": "guess"}}, "density"),
     (scenes.hydrostatic_tank, {"scheme": {"name": "isph"}}, "scheme name"),

@@ -112,7 +112,12 @@ class SchemeSettings:
     support : float
         Kernel support radius over the particle spacing, H/dx (default 3).
     cfl : float
-        Courant number of the scheme's velocity limit, in (0, 0.5].
+        Courant number of the scheme's velocity limit, in (0, 1]. How far it may go depends
+        on the flow: in the hard cases (tests/test_stability.py) the scenes' own settings
+        hold at 0.6 but for a flap at +-27 degrees (compression 5.2 % against the 5 % bound)
+        and a dam break into the far wall diverges at 0.8, while every case at the fast
+        preset (c0 = 5 sqrt(g d), waves and driven walls) holds at 0.8
+        (docs/results.md, "The fast preset's time step").
     c_R : float
         Restitution of the collision safety net, relative to the wall (the paper's 0.5).
     """
@@ -126,7 +131,7 @@ class SchemeSettings:
     def validate(self):
         check_choice("kernel", self.kernel, KERNELS)
         check_range("support", self.support, 1.5, 5.0)
-        check_range("cfl", self.cfl, 0, 0.5, lo_open=True)
+        check_range("cfl", self.cfl, 0, 1.0, lo_open=True)
         check_range("c_R", self.c_R, 0, 1)
 
     def lattice_density(self, scene):

@@ -129,8 +129,9 @@ class WCSPH(SchemeSettings):
         How the walls continue the pressure into their ghost half-spaces (``solver.walls``):
         "hydrostatic" (default; p_i plus the hydrostatic gradient, Adami et al. 2012) or
         "renormalised": the *horizontal* part of the gradient is the particle's own
-        renormalised pressure gradient (the last force pass's, Randles & Libersky 1996, one
-        step late) instead of hydrostatic zero, so a particle within H of a wall feels the
+        renormalised pressure gradient (the force pass's own, summed over its fluid
+        neighbours before the walls' term is added; Randles & Libersky 1996) instead of
+        hydrostatic zero, so a particle within H of a wall feels the
         whole horizontal pressure gradient of a wave, not only the part its cut support keeps
         (``walls.tangential_gradient_terms``: Psit(s) times the tangential part). At the
         floor under waves, at the side walls of a narrow 3-D channel and at a flap's face
@@ -232,14 +233,11 @@ class WCSPHStep(TimeStep):
             self.saved = WCSPHStep.saved + ("grad",)
         wall_pgrad = settings.wall_pressure_gradient == "renormalised"
         # the renormalised pressure gradient the walls continue into their ghost regions
-        # (the last force pass's; hydrostatic before the first) and its accumulators
+        # (the force pass's own, for the particles within H of a plane) and its accumulators
+        # (scratch: the pass computes and uses them)
         self.pgrad = np.zeros((n if wall_pgrad else 0, dim))
         self.pgm = np.zeros((n if wall_pgrad else 0, dim + (3 if dim == 2 else 6)))
-        self.wall_near = np.zeros(n if wall_pgrad else 0)   # 1: within H of a plane (scratch)
-        if wall_pgrad:
-            self.pgrad[:, dim - 1] = -ph.rho0 * ph.g
-            self.carried = self.carried + ("pgrad",)
-            self.saved = self.saved + ("pgrad",)
+        self.wall_near = np.zeros(n if wall_pgrad else 0)   # 1: within H of a plane
         self.params = Params(sc.h, sim.mass, ph.rho0, ph.g, self.c0, settings.gamma, self._eos,
                              settings.alpha, ph.nu, settings.delta,
                              max(settings.alpha, WALL_ALPHA_MIN), p_min, settings.c_R,
@@ -724,15 +722,6 @@ def force_pass(fl, nb, kern, walls, prm, dim):
                                                    pi_r2, p[i], g, visc_w, dim)
                 wall_power[i] = m * pw
                 if wpg:
-                    # the horizontal part of -grad p / rho from the last pass's renormalised
-                    # gradient (its vertical part stays hydrostatic: the class docstring)
-                    ir = inv_rho[i]
-                    d0 = -pgrad[i, 0] * ir
-                    d1 = (-pgrad[i, 1] * ir) if dim == 3 else 0.0
-                    tx, ty, tz = tangential_gradient_terms(walls, kern, x[i], d0, d1, 0.0, dim)
-                    wx += tx
-                    wy += ty
-                    wz += tz
                     pgm[i, 0] += pg0
                     pgm[i, 1] += pg1
                     pgm[i, dim] += pm00
@@ -765,13 +754,21 @@ def force_pass(fl, nb, kern, walls, prm, dim):
             renormalise_one(grad, gm, hydrostatic_density_gradient(eos, rho[i], rho0, c0, gamma, g),
                             dim, i)
     if wpg:
+        # the walls' continuation of this pass's gradient, once every pair has been summed:
+        # the horizontal part of -grad p / rho (its vertical part stays hydrostatic: the
+        # class docstring). (Read one step late, from the last pass, the term fed the mode
+        # it continues with a lag: at cfl 0.8 sloshing mode 1 grew, then broke up.)
         for i in prange(x.shape[0]):
             if near[i] > 0.0:
                 renormalise_one(pgrad, pgm, rho[i] * g, dim, i)
-            else:       # (unused away from the walls: the hydrostatic gradient)
-                for d in range(dim - 1):
-                    pgrad[i, d] = 0.0
-                pgrad[i, dim - 1] = -rho[i] * g
+                ir = 1.0 / rho[i]
+                d1 = (-pgrad[i, 1] * ir) if dim == 3 else 0.0
+                tx, ty, tz = tangential_gradient_terms(walls, kern, x[i], -pgrad[i, 0] * ir,
+                                                       d1, 0.0, dim)
+                a_out[i, 0] += tx
+                a_out[i, 1] += ty
+                if dim == 3:
+                    a_out[i, 2] += tz
 
 
 @njit(cache=True, parallel=True)

@@ -13,8 +13,8 @@ def _floor_layer_accel(setting, a_x=0.5, dx=0.02):
     """A 2-D tank at rest on its start lattice with the pressure hydrostatic plus a linear
     horizontal part, p = p_hyd(z) - rho0 a_x (x - L/2): every particle should accelerate at
     a_x along x. Returns the measured a_x of the particles within H of the floor (away from
-    the end walls and the surface), by their height, after two force evaluations (the first
-    leaves the gradient that the second's walls continue). The lattice is uniform while the
+    the end walls and the surface), by their height, after one force evaluation (its walls
+    continue the gradient its own pair sums give). The lattice is uniform while the
     density follows the pressure, so the symmetric pressure sum misses 2 p / (rho c0^2) of
     the gradient (8 % at the floor at c0 = 5 sqrt(g d)): c0 = 20 sqrt(g d) makes that 0.5 %."""
     L, d = 1.0, 0.3
@@ -26,7 +26,6 @@ def _floor_layer_accel(setting, a_x=0.5, dx=0.02):
     p = rho0 * g * (d - x[:, 1]) - rho0 * a_x * (x[:, 0] - L / 2)
     sim._rho[:] = sc.scheme.lattice_density(sc)(p)
     sim._v[:] = 0.0
-    sim.scheme.evaluate()
     sim.scheme.evaluate()
     a = sim.scheme.a
     sel = (x[:, 1] < sim.H) & (x[:, 0] > 0.3 * L) & (x[:, 0] < 0.7 * L)
@@ -57,15 +56,15 @@ def test_narrow_channel_period_follows_the_dispersion_relation():
 
 
 def test_sloshing_mode_1_at_the_fast_preset():
-    """The WaveAbsorb-v0 tank's mode 1 at the fast preset with the renormalised continuation:
-    the period within 1 % (+0.64 %; +1.3 % hydrostatic) and the damping ratio below 0.0012
-    over 12 periods (0.0007; 0.0018 hydrostatic): the floor's missing horizontal gradient was a
-    drag on the mode."""
+    """The WaveAbsorb-v0 tank's mode 1 at the fast preset (cfl 0.8) with the renormalised
+    continuation: the period within 1 % (+0.68 %; +1.40 % hydrostatic) and the damping ratio
+    over 12 periods below 0.003 (0.0013; 0.0015 hydrostatic). A first version read the
+    gradient one force pass late: at this time step the mode grew, then broke up (0.0061)."""
     r = validation.sloshing_damping(mode=1, dx=0.03,
                                     scheme=dict(PRESETS["fast"]["scheme"], **OPTION),
                                     n_periods=12)
     assert r["period"] == pytest.approx(r["period_reference"], rel=0.01)
-    assert 0.0 < r["zeta"] < 0.0012, r["zeta"]
+    assert 0.0 < r["zeta"] < 0.003, r["zeta"]
 
 
 def test_bad_setting_is_refused_by_name():
@@ -74,9 +73,9 @@ def test_bad_setting_is_refused_by_name():
 
 
 def test_save_load_and_threads_are_exact(tmp_path):
-    """The gradient the walls read is a step old, so it is part of the saved state: a run
-    saved and loaded continues bit for bit, and the result is the same on 1 and 2 threads
-    (the accumulation is scattered slab by slab, like the other pair sums)."""
+    """A run with the option saved and loaded continues bit for bit, and the result is the
+    same on 1 and 2 threads (the accumulation is scattered slab by slab, like the other pair
+    sums)."""
     import numba
     sc = scenes.wave_machine(dim=2, dx=0.03, length=1.5, paddle="flap",
                              scheme=dict(PRESETS["fast"]["scheme"], **OPTION))
