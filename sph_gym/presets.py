@@ -1,8 +1,9 @@
 """Solver presets for the environments, chosen from the speed-against-error runs in
 docs/results.md ("A new fast preset").
 
-``fast``: what the environments use by default -- coarse enough for RL (d/10: about a hundred
-env steps per second on one core). Its dissipation (artificial viscosity alpha = 0.005,
+``fast``: what the environments use by default -- coarse enough for RL (d/10: WaveMachine-v0
+runs about 70 env steps per second on one core). Its dissipation (artificial viscosity
+alpha = 0.005,
 density diffusion delta = 0.05) was picked from a documented grid around the old preset
 (alpha = 0.05, delta = 0.1; then 0.01 / 0.07) as the lowest that keeps a still d/10 tank
 within 1 % of sqrt(g d) (the still-tank bound) and the hard cases stable: with the
@@ -10,7 +11,7 @@ energy-consistent walls regular waves (kd 1.37) lose 1.5 % of their height per w
 (~9 % with the old preset), arrive 3-4 % under Biesel three depths out, and sloshing mode 1
 damps with zeta 0.0018 (12 periods; docs/results.md, "Energy-consistent walls").
 Its time step is twice the solver's default (Courant number 0.8 instead of 0.4, session 19):
-at d/10 and c0 = 5 sqrt(g d) the halved step changed the linear absorber's WaveAbsorb-v0
+at d/10 and c0 = 5 sqrt(g d) the doubled step changed the linear absorber's WaveAbsorb-v0
 return by 0.2 %, the sloshing modes' damping and periods by the measurement's noise and the
 waves' loss from 1.53 to 1.75 % per wavelength, for 1.7-1.8x the env steps per second, and
 every hard case at this preset holds at 0.8 (docs/results.md, "The fast preset's time step";
