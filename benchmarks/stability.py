@@ -3,7 +3,13 @@ long duration (a minute of bang-bang wall, a minute of still tank, 30 s of a fla
 +-27 degrees and of waves at 0.8x breaking, 5 s of dam breaks into the far wall, 3 s of 3-D
 dam breaks, ...). tests/test_stability.py runs the same cases briefly in CI.
 
-    python benchmarks/stability.py [--cases NAME ...] [--short] [--threads K] [--out benchmarks/results]
+    python benchmarks/stability.py [--cases NAME ...] [--short] [--threads K] [--scheme JSON]
+                                   [--name STEM] [--out benchmarks/results]
+
+``--scheme`` overrides each case's scheme settings (e.g. the fast preset's dict with another
+cfl: '{"c0_factor": 5, "cfl": 0.8, "alpha": 0.005, "delta": 0.05}'); the density bound then
+scales as (10 / c0_factor)^2 like tests/test_stability.py's (a weakly compressible fluid's
+compression goes as (v / c0)^2), and ``--name`` keeps the files apart.
 
 Prints one line per case and writes stability.csv and stability.md: the invariants (finite,
 particles outside the tank, max density error against its bound, energy gained beyond the
@@ -12,6 +18,7 @@ A case that diverges is reported with the SimulationError's time, step and parti
 """
 import argparse
 import csv
+import json
 import os
 import sys
 import time
@@ -29,8 +36,12 @@ def main(argv=None):
                    choices=sorted(validation.HARD_CASES))
     p.add_argument("--short", action="store_true", help="the short (CI) durations")
     p.add_argument("--threads", type=int, default=None, help="Numba threads (default: Numba's)")
+    p.add_argument("--scheme", type=json.loads, default=None,
+                   help="JSON dict of scheme settings over each case's own")
+    p.add_argument("--name", default="stability", help="output file stem")
     p.add_argument("--out", default=os.path.join(HERE, "results"))
     a = p.parse_args(argv)
+    scale = (10.0 / (a.scheme or {}).get("c0_factor", 10.0)) ** 2
     if a.threads is not None:
         if a.threads < 1:
             p.error("--threads must be >= 1")
@@ -40,7 +51,8 @@ def main(argv=None):
     for name in a.cases:
         t0 = time.perf_counter()
         try:
-            r = validation.hard_case(name, long=not a.short)
+            r = validation.hard_case(name, long=not a.short, scheme=a.scheme)
+            r["rho_bound"] *= scale
             ok = (r["finite"] and r["outside"] == 0 and r["energy_gain"] <= 0.01
                   and r["bulk_density_error"] < r["rho_bound"] and r["spray_fraction"] < 0.05
                   and (r["speed_bound"] is None or r["max_speed"] < r["speed_bound"]))
@@ -56,13 +68,14 @@ def main(argv=None):
         print(_line(r), flush=True)
     os.makedirs(a.out, exist_ok=True)
     suffix = "_short" if a.short else ""
-    with open(os.path.join(a.out, f"stability{suffix}.csv"), "w", newline="") as f:
+    stem = a.name + suffix
+    with open(os.path.join(a.out, f"{stem}.csv"), "w", newline="") as f:
         w = csv.DictWriter(f, FIELDS, extrasaction="ignore")
         w.writeheader()
         w.writerows(rows)
-    with open(os.path.join(a.out, f"stability{suffix}.md"), "w") as f:
+    with open(os.path.join(a.out, f"{stem}.md"), "w") as f:
         f.write(_markdown(rows, a))
-    print(f"wrote {a.out}/stability{suffix}.csv and .md; {failed} of {len(rows)} cases failed")
+    print(f"wrote {a.out}/{stem}.csv and .md; {failed} of {len(rows)} cases failed")
     return 1 if failed else 0
 
 
@@ -82,7 +95,8 @@ def _line(r):
 def _markdown(rows, a):
     import platform
     out = ["# Hard-case stability suite" + (" (short)" if a.short else ""), "",
-           f"`python benchmarks/stability.py{' --short' if a.short else ''}` on "
+           f"`python benchmarks/stability.py{' --short' if a.short else ''}"
+           f"{' --scheme ' + repr(json.dumps(a.scheme)) if a.scheme else ''}` on "
            f"{platform.machine()} with {os.cpu_count()} cores. Energy gain: the largest "
            "E(t) - E(0) - W_walls(t) over the run, as a fraction of m N g H_tank (bound 1 %). "
            "Bulk density error: max |rho/rho0 - 1| over the particles that are not spray (bound per "

@@ -563,7 +563,7 @@ def force_pass(fl, nb, kern, walls, prm, dim):
     renorm = prm.renormalised
     grad = fl.grad
     gm = fl.gm
-    # the renormalised pressure gradient for the walls' ghost regions (read lagged, rewritten)
+    # the renormalised pressure gradient for the walls' ghost regions (summed here, used below)
     wpg = prm.wall_pgrad
     pgrad = fl.pgrad
     pgm = fl.pgm
