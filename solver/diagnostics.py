@@ -27,6 +27,7 @@ exact on a lattice of spacing dx (docs/physics.md, "Measuring the surface"):
 import math
 
 import numpy as np
+from numba import njit
 
 from .walls import N0, P0
 
@@ -36,22 +37,36 @@ def _hat(u, b):
     return np.clip(1.0 - np.abs(u) / b, 0.0, None) / b
 
 
+@njit(cache=True)
+def _hat_sums(xs, lo, hi, vol, centres, order, b):
+    """sum_i vol_i [hat(x_i - c) + hat(2 lo_i - x_i - c) + hat(2 hi_i - x_i - c)] for each
+    centre c: each particle and its two mirror images visit only the centres within b of
+    them (``order`` sorts ``centres``), so the cost is O(N log C), not O(N C)."""
+    sc = centres[order]
+    out = np.zeros(len(centres))
+    inv_b = 1.0 / b
+    for i in range(xs.shape[0]):
+        for img in range(3):
+            u = xs[i] if img == 0 else (2.0 * lo[i] - xs[i] if img == 1 else 2.0 * hi[i] - xs[i])
+            k = np.searchsorted(sc, u - b)
+            while k < len(sc) and sc[k] < u + b:
+                w = 1.0 - abs(u - sc[k]) * inv_b
+                if w > 0.0:
+                    out[order[k]] += vol[i] * w * inv_b
+                k += 1
+    return out
+
+
 def column_heights(sim, centres, half_width):
     """Water column height (m, above the tank floor) at each of ``centres`` (m), hat-weighted
     with half-width ``half_width`` (m), folded at the end walls (at an inclined wall, at its
     face at each particle's height)."""
     pt = sim.particles
-    xs = pt.x[:, 0]
+    xs = np.ascontiguousarray(pt.x[:, 0])
     vol = sim.mass / pt.rho
     lo, hi = wall_extent(sim, pt.x[:, -1])     # each particle's fold lines, at its height
-    c = np.asarray(centres, dtype=float)
-    out = np.empty(len(c))
-    # chunk over centres to bound memory (N x centres weights)
-    for k0 in range(0, len(c), 64):
-        ck = c[k0:k0 + 64, None]
-        w = (_hat(xs[None, :] - ck, half_width) + _hat(2 * lo - xs[None, :] - ck, half_width)
-             + _hat(2 * hi - xs[None, :] - ck, half_width))
-        out[k0:k0 + 64] = w @ vol
+    c = np.ascontiguousarray(centres, dtype=float).reshape(-1)
+    out = _hat_sums(xs, lo, hi, vol, c, np.argsort(c, kind="stable"), float(half_width))
     return out / sim.scene.width + sim.scene.tank_lo[-1]
 
 

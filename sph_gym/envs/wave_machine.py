@@ -131,6 +131,7 @@ class WaveMachineEnv(FlumeEnv):
         self.target_height = hr[0]
         self.target_period = pr[0]
         self._probe = []
+        self._measured = None
 
     # ----------------------------------------------------------------- task
     def _reset_task(self, options):
@@ -141,6 +142,7 @@ class WaveMachineEnv(FlumeEnv):
         if not (self.target_height > 0 and self.target_period > 0):
             raise ValueError("options height and period must be > 0")
         self._probe = [(self.time, self.elevation(self.probe_x))]
+        self._measured = None
         # the steady state: the target wave's front (group velocity) has reached the probe and
         # the reward's fit window has filled after it; a policy-independent time
         self.steady_start = (self.probe_x / theory.group_velocity(self.target_period, self.depth,
@@ -149,9 +151,15 @@ class WaveMachineEnv(FlumeEnv):
 
     def _after_step(self):
         self._probe.append((self.time, self.elevation(self.probe_x)))
+        self._measured = None      # the reward and info read one fit
 
     def measured_wave(self):
         """(H, residual rms) of the probe signal over the last two target periods (m)."""
+        if self._measured is None or self._measured[0] != len(self._probe):
+            self._measured = (len(self._probe), self._fit_wave())
+        return self._measured[1]
+
+    def _fit_wave(self):
         T = self.target_period
         n = max(4, int(round(REWARD_WINDOW_PERIODS * T / self.dt)) + 1)
         pts = np.array(self._probe[-n:])
