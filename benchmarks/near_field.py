@@ -15,7 +15,9 @@ gauge's own spatial average costs), ``delta003`` (delta 0.03), ``cfl02`` (cfl 0.
 integration), ``support35`` / ``support28`` (kernel support 3.5 / 2.8 dx instead of 3: more / fewer
 neighbours), ``still`` (H = 0.001 d: the same scene and window without a wave to speak of;
 its kinetic-energy columns times (0.001 / 0.1)^2 are the still water's share of the base
-case's), ``T15`` / ``flap_T15`` (T = 1.5 s, kd = 0.80: the long end of issue 11's kd range). Each runs a flume of 3 d + 5 wavelengths with an absorbing zone over the
+case's), ``T15`` / ``flap_T15`` (T = 1.5 s, kd = 0.80: the long end of issue 11's kd range);
+``base_pgrad``, ``flap_pgrad``, ``T15_pgrad``, ``flap_T15_pgrad``: those four with
+``wall_pressure_gradient="renormalised"``. Each runs a flume of 3 d + 5 wavelengths with an absorbing zone over the
 last (its reflection returns after the window) and measures over 4 periods from the time the
 front has passed the last gauge plus 2 periods.
 
@@ -61,6 +63,9 @@ CASES = {
     "T15": {"period": 1.5},
     "flap_T15": {"paddle": "flap", "period": 1.5},
 }
+# each of the four paddle cases again with the walls' renormalised pressure gradient
+PGRAD = {"wall_pressure_gradient": "renormalised"}
+CASES.update({f"{k}_pgrad": dict(CASES[k], **PGRAD) for k in ("base", "flap", "T15", "flap_T15")})
 
 
 def run(paddle="piston", d_over_dx=10, hod=0.1, period=1.0, t_shift=0.0, wall_alpha_min=None,
