@@ -10,7 +10,7 @@ case, the controlled runs changing one thing each.
 Cases (the fast preset unless said): ``base`` (piston, T = 1 s, H = 0.1 d, d/10), ``flap``,
 ``d20`` (dx = d/20), ``small`` (H = 0.03 d), ``late`` (the window 4 s later), ``alpha002``
 (alpha 0.002), ``wall0`` (no floor under the walls' artificial viscosity: the fluid's alpha
-there too), ``c10`` (c0 = 10 sqrt(g d)), ``hat1`` (the gauges' hat 1 dx wide instead of 2: what the
+there too), ``c10`` (c0 = 10 sqrt(g d)), ``c7`` / ``flap_c7`` / ``T15_c7`` / ``flap_T15_c7`` (c0 = 7 sqrt(g d): the four paddle cases), ``hat1`` (the gauges' hat 1 dx wide instead of 2: what the
 gauge's own spatial average costs), ``delta003`` (delta 0.03), ``cfl02`` (cfl 0.2: the time
 integration), ``support35`` / ``support28`` (kernel support 3.5 / 2.8 dx instead of 3: more / fewer
 neighbours), ``still`` (H = 0.001 d: the same scene and window without a wave to speak of;
@@ -54,6 +54,10 @@ CASES = {
     "alpha002": {"alpha": 0.002},
     "wall0": {"wall_alpha_min": 0.0},
     "c10": {"c0_factor": 10.0},
+    "c7": {"c0_factor": 7.0},
+    "flap_c7": {"paddle": "flap", "c0_factor": 7.0},
+    "T15_c7": {"period": 1.5, "c0_factor": 7.0},
+    "flap_T15_c7": {"paddle": "flap", "period": 1.5, "c0_factor": 7.0},
     "hat1": {"hat_dx": 1},
     "delta003": {"delta": 0.03},
     "cfl02": {"cfl": 0.2},

@@ -91,7 +91,7 @@ def main(argv=None):
         f" --scheme '{json.dumps(a.scheme)}'" if a.scheme else "")
     with open(os.path.join(a.out, f"{a.name}.md"), "w") as f:
         f.write(f"Command: `{cmd}` ({time.perf_counter() - t_all:.0f} s). "
-                f"d/10, c0 = c0_factor sqrt(g d), cfl 0.4; waves: d = 0.3 m, H = 0.1 d, T = 1.0 s; "
+                f"d/10, c0 = c0_factor sqrt(g d), cfl {(a.scheme or {}).get('cfl', 0.4)}; waves: d = 0.3 m, H = 0.1 d, T = 1.0 s; "
                 f"sloshing: 1.2 m tank, a = 0.05 d, 12 periods (laminar zeta "
                 f"{lam['laminar1']:.1e} / {lam['laminar2']:.1e} / {lam['laminar3']:.1e}); still "
                 f"tank: 0.6 m x 0.3 m, max speed over 1 s after a 2 s settle, bound "
