@@ -2,7 +2,7 @@
 docs/results.md ("A new fast preset").
 
 ``fast``: what the environments use by default -- coarse enough for RL (d/10: WaveMachine-v0
-runs about 70 env steps per second on one core). Its dissipation (artificial viscosity
+runs about 80 env steps per second on one core). Its dissipation (artificial viscosity
 alpha = 0.005,
 density diffusion delta = 0.05) was picked from a documented grid around the old preset
 (alpha = 0.05, delta = 0.1; then 0.01 / 0.07) as the lowest that keeps a still d/10 tank
@@ -16,12 +16,18 @@ return by 0.2 %, the sloshing modes' damping and periods by the measurement's no
 waves' loss from 1.53 to 1.75 % per wavelength, for 1.7-1.8x the env steps per second, and
 every hard case at this preset holds at 0.8 (docs/results.md, "The fast preset's time step";
 the scenes' own settings, c0 = 10 v_ref with impacts, do not: they keep 0.4).
+Its sound speed is c0 = 7 sqrt(g d) (5 before session 20): at d/10 the low sound speed was the
+largest part of the linear absorber's return gap to d/30 (-19.8 -> -12.0 %; the still tank's
+currents and surface ripple halve) and of the paddles' near-field deficit (H three depths out
+within 4 % of Biesel for piston and flap at kd 0.8 and 1.37: -3.1 ... -1.5 % against
+-4.8 ... -2.7 %), for 1.29x the solver steps (docs/results.md, "The absorber's d/10 gap split,
+and the sound speed").
 ``accurate``: for validation runs (d/30, c0 = 10 sqrt(g d); about 30x the cost).
 
 Each preset is the particle spacing over the depth and the scheme's settings (a dict for
 ``solver.schemes.scheme_from``)."""
 PRESETS = {
-    "fast": {"dx_over_depth": 1 / 10, "scheme": {"c0_factor": 5.0, "cfl": 0.8, "alpha": 0.005,
+    "fast": {"dx_over_depth": 1 / 10, "scheme": {"c0_factor": 7.0, "cfl": 0.8, "alpha": 0.005,
                                                   "delta": 0.05}},
     "accurate": {"dx_over_depth": 1 / 30, "scheme": {"c0_factor": 10.0, "cfl": 0.4, "alpha": 0.02}},
 }

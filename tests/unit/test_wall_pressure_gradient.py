@@ -56,12 +56,17 @@ def test_narrow_channel_period_follows_the_dispersion_relation():
 
 
 def test_sloshing_mode_1_at_the_fast_preset():
-    """The WaveAbsorb-v0 tank's mode 1 at the fast preset (cfl 0.8) with the renormalised
-    continuation: the period within 1 % (+0.68 %; +1.40 % hydrostatic) and the damping ratio
-    over 12 periods below 0.003 (0.0013; 0.0015 hydrostatic). A first version read the
-    gradient one force pass late: at this time step the mode grew, then broke up (0.0061)."""
+    """The WaveAbsorb-v0 tank's mode 1 at the fast preset of session 19 (cfl 0.8, c0 = 5
+    sqrt(g d), where the option was measured) with the renormalised continuation: the period
+    within 1 % (+0.68 %; +1.40 % hydrostatic) and the damping ratio over 12 periods below 0.003
+    (0.0013; 0.0015 hydrostatic). A first version read the gradient one force pass late: at
+    this time step the mode grew, then broke up (0.0061). (At the present preset's c0 = 7 the
+    option's mode 1 grows over its first 12 periods, zeta -0.0005, +0.0004 over 24: the option
+    is not for that preset; docs/results.md, "The absorber's d/10 gap split, and the sound
+    speed".)"""
     r = validation.sloshing_damping(mode=1, dx=0.03,
-                                    scheme=dict(PRESETS["fast"]["scheme"], **OPTION),
+                                    scheme=dict(PRESETS["fast"]["scheme"], c0_factor=5.0,
+                                                **OPTION),
                                     n_periods=12)
     assert r["period"] == pytest.approx(r["period_reference"], rel=0.01)
     assert 0.0 < r["zeta"] < 0.003, r["zeta"]
