@@ -1,5 +1,7 @@
-"""Why the linear absorber's WaveAbsorb-v0 return at the fast preset's d/10 is ~20 % below
-d/30's: the gap split into a measurement floor and the fluid's parts, one controlled run each.
+"""Why the linear absorber's WaveAbsorb-v0 return at the fast preset's d/10 is below d/30's
+(~20 % at c0 = 5 sqrt(g d), 12 % at the preset's c0 = 7 since session 20): the gap split into a
+measurement floor and the fluid's parts, one controlled run each. The variants change one
+setting of the *current* fast preset.
 
 * **The still-surface floor.** The reward charges -E_s / E_0 every step, and the settled SPH
   surface is not flat: its particle-scale ripple (rms ~0.7 mm at d/10, 0.25 mm at d/20) has a
@@ -11,6 +13,7 @@ d/30's: the gap split into a measurement floor and the fluid's parts, one contro
   a wider kernel), against the fast preset's scheme at ``--reference`` (default d/30).
 
     python benchmarks/absorber_gap.py [--episodes 10] [--seed 1000] [--reference 30]
+                                      [--env sph_gym/WaveAbsorb-v0] [--variants NAME ...]
                                       [--out benchmarks/results]
 
 Writes absorber_gap.md (a table: each variant's return, its floor, the return less the floor,
@@ -33,6 +36,7 @@ BASELINES = ("linear_absorber", "zero")
 # name: (d/dx, scheme settings over the fast preset's)
 VARIANTS = {
     "fast preset": (10, {}),
+    "c0 = 5 sqrt(g d)": (10, {"c0_factor": 5.0}),
     "c0 = 7 sqrt(g d)": (10, {"c0_factor": 7.0}),
     "c0 = 10 sqrt(g d)": (10, {"c0_factor": 10.0}),
     "renormalised diffusion": (10, {"diffusion_correction": "renormalised"}),
@@ -51,7 +55,7 @@ VARIANTS = {
 }
 
 
-def make_env(d_over_dx, scheme):
+def make_env(d_over_dx, scheme, env_id=ENV):
     import gymnasium as gym
 
     import sph_gym  # noqa: F401  (registers the environments)
@@ -61,7 +65,7 @@ def make_env(d_over_dx, scheme):
         presets.PRESETS["custom"] = {"dx_over_depth": presets.PRESETS["fast"]["dx_over_depth"],
                                      "scheme": dict(presets.PRESETS["fast"]["scheme"], **scheme)}
         kw["preset"] = "custom"
-    return gym.make(ENV, **kw)
+    return gym.make(env_id, **kw)
 
 
 def floors(env, seeds):
@@ -77,9 +81,9 @@ def floors(env, seeds):
     return s_still / e0
 
 
-def measure(d_over_dx, scheme, seeds):
+def measure(d_over_dx, scheme, seeds, env_id=ENV):
     from agents.baselines import make_baseline, rollout
-    env = make_env(d_over_dx, scheme)
+    env = make_env(d_over_dx, scheme, env_id)
     out = {"floor": floors(env, seeds)}
     for base in BASELINES:
         pol = make_baseline(base, env.unwrapped)
@@ -95,6 +99,7 @@ def main(argv=None):
     p.add_argument("--episodes", type=int, default=10)
     p.add_argument("--seed", type=int, default=1000)
     p.add_argument("--reference", type=float, default=30.0, help="d/dx of the reference")
+    p.add_argument("--env", default=ENV, help="a WaveAbsorb-type env id")
     p.add_argument("--variants", nargs="*", default=list(VARIANTS), choices=list(VARIANTS))
     p.add_argument("--out", default=os.path.join(HERE, "results"))
     a = p.parse_args(argv)
@@ -106,7 +111,7 @@ def main(argv=None):
     for name in [f"reference d/{a.reference:g}"] + a.variants:
         t0 = time.perf_counter()
         dod, scheme = (a.reference, {}) if name.startswith("reference") else VARIANTS[name]
-        runs[name] = measure(dod, scheme, seeds)
+        runs[name] = measure(dod, scheme, seeds, a.env)
         r = runs[name]
         print(json.dumps({"variant": name, "floor": round(float(r["floor"].mean()), 3),
                           **{b: round(float(r[b].mean()), 3) for b in BASELINES},
@@ -128,7 +133,7 @@ def main(argv=None):
     cmd = "python benchmarks/absorber_gap.py " + shlex.join(argv if argv is not None else sys.argv[1:])
     with open(os.path.join(a.out, "absorber_gap.md"), "a") as f:
         f.write(f"\nCommand: `{cmd}` ({time.perf_counter() - t_all:.0f} s, one thread); "
-                f"{ENV}, seeds {seeds[0]}-{seeds[-1]}, mean ± 95 % interval; (%) against the "
+                f"{a.env}, seeds {seeds[0]}-{seeds[-1]}, mean ± 95 % interval; (%) against the "
                 f"reference; 'less floor': the return with each seed's still-surface floor "
                 f"added back.\n\n| variant | floor | linear absorber | less floor | zero | "
                 f"less floor |\n|---|---|---|---|---|---|\n" + "\n".join(lines) + "\n")
