@@ -16,12 +16,14 @@ return by 0.2 %, the sloshing modes' damping and periods by the measurement's no
 waves' loss from 1.53 to 1.75 % per wavelength, for 1.7-1.8x the env steps per second, and
 every hard case at this preset holds at 0.8 (docs/results.md, "The fast preset's time step";
 the scenes' own settings, c0 = 10 v_ref with impacts, do not: they keep 0.4).
-Its sound speed is c0 = 7 sqrt(g d) (5 before session 20): at d/10 the low sound speed was the
-largest part of the linear absorber's return gap to d/30 (-19.8 -> -12.0 %; the still tank's
-currents and surface ripple halve) and of the paddles' near-field deficit (H three depths out
-within 4 % of Biesel for piston and flap at kd 0.8 and 1.37: -3.1 ... -1.5 % against
--4.8 ... -2.7 %), for 1.29x the solver steps (docs/results.md, "The absorber's d/10 gap split,
-and the sound speed").
+Its sound speed is c0 = 7 sqrt(g d) (5 before session 20): at d/10 the low sound speed was a
+large part of the paddles' near-field deficit (H three depths out now within 4 % of Biesel for
+piston and flap at kd 0.8 and 1.37: -3.1 ... -1.5 % against -4.8 ... -2.7 %), of mode 1's
+period error (+1.40 -> +0.56 %) and of the still tank's currents and surface ripple (halved),
+for 1.29x the solver steps. The linear absorber's WaveAbsorb-v0 return moved toward d/30's
+(-19.8 -> -12.0 %), its WaveAbsorb-v1 return did not (-7.9 -> -8.9 %; v1's reward leaves out
+the mean level, where most of v0's sensitivity was) (docs/results.md, "The absorber's d/10 gap
+split, and the sound speed").
 ``accurate``: for validation runs (d/30, c0 = 10 sqrt(g d); about 30x the cost).
 
 Each preset is the particle spacing over the depth and the scheme's settings (a dict for
