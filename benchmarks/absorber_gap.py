@@ -55,19 +55,6 @@ VARIANTS = {
 }
 
 
-def make_env(d_over_dx, scheme, env_id=ENV):
-    import gymnasium as gym
-
-    import sph_gym  # noqa: F401  (registers the environments)
-    from sph_gym import presets
-    kw = {"dx": 0.3 / d_over_dx, "threads": 1}
-    if scheme:
-        presets.PRESETS["custom"] = {"dx_over_depth": presets.PRESETS["fast"]["dx_over_depth"],
-                                     "scheme": dict(presets.PRESETS["fast"]["scheme"], **scheme)}
-        kw["preset"] = "custom"
-    return gym.make(env_id, **kw)
-
-
 def floors(env, seeds):
     """Each seed's still-surface floor: the undisturbed tank's summed surface energy over the
     episode, over that seed's E_0."""
@@ -83,7 +70,8 @@ def floors(env, seeds):
 
 def measure(d_over_dx, scheme, seeds, env_id=ENV):
     from agents.baselines import make_baseline, rollout
-    env = make_env(d_over_dx, scheme, env_id)
+    from baseline_returns import make_env
+    env = make_env(env_id, dx_over_depth=d_over_dx, scheme=scheme)
     out = {"floor": floors(env, seeds)}
     for base in BASELINES:
         pol = make_baseline(base, env.unwrapped)

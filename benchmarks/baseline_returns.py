@@ -49,11 +49,12 @@ def ci(x):
     return float(x.mean()), t95(len(x)) * float(x.std(ddof=1)) / math.sqrt(len(x))
 
 
-def returns(env_id, baseline, seeds, preset=None, dx_over_depth=None, scheme=None):
+def make_env(env_id, preset=None, dx_over_depth=None, scheme=None):
+    """``env_id`` on one thread at ``preset`` (``old-fast`` too), its scheme settings
+    overridden by ``scheme``, at dx = 0.3 m / ``dx_over_depth``."""
     import gymnasium as gym
 
     import sph_gym  # noqa: F401  (registers the environments)
-    from agents.baselines import make_baseline, rollout
     from sph_gym import presets
     kw = {}
     if preset == "old-fast":
@@ -68,7 +69,12 @@ def returns(env_id, baseline, seeds, preset=None, dx_over_depth=None, scheme=Non
         kw["preset"] = "custom"
     if dx_over_depth is not None:
         kw["dx"] = 0.3 / dx_over_depth
-    env = gym.make(env_id, threads=1, **kw)
+    return gym.make(env_id, threads=1, **kw)
+
+
+def returns(env_id, baseline, seeds, preset=None, dx_over_depth=None, scheme=None):
+    from agents.baselines import make_baseline, rollout
+    env = make_env(env_id, preset, dx_over_depth, scheme)
     pol = make_baseline(baseline, env.unwrapped)
     out = [rollout(env, pol, seed=s)[0] for s in seeds]
     env.close()

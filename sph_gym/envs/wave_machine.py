@@ -155,9 +155,9 @@ class WaveMachineEnv(FlumeEnv):
 
     def measured_wave(self):
         """(H, residual rms) of the probe signal over the last two target periods (m)."""
-        if self._measured is None or self._measured[0] != len(self._probe):
-            self._measured = (len(self._probe), self._fit_wave())
-        return self._measured[1]
+        if self._measured is None:          # cleared whenever the probe record changes
+            self._measured = self._fit_wave()
+        return self._measured
 
     def _fit_wave(self):
         T = self.target_period
