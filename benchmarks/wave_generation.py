@@ -68,6 +68,9 @@ def rows(n, o, periods):
         (f"d/{n}", f"JONSWAP Hm0 at 3 d over {periods} Tp (m)", f"{irr['hm0']:.4f} ({irr['hm0_error']:+.1%})",
          f"{irr['hs']:.4f} (within 5 %)", f"{o['irr_wall']:.0f}"),
         (f"d/{n}", "JONSWAP Tp (s)", f"{irr['tp']:.3f} ({irr['tp_error']:+.1%})", "1.000 (within 5 %)", ""),
+        (f"d/{n}", "JONSWAP energy / target's by band, fp " + " / ".join(
+            f"{a:g}-{b:g}" for a, b in zip(irr["band_edges"][:-1], irr["band_edges"][1:])),
+         " / ".join(f"{q:.2f}" for q in irr["band_ratios"]), "1 each", ""),
         (f"d/{n}", "JONSWAP shape (L1, 0.7-1.6 fp)", f"{irr['shape_error']:.3f}", "0 (JONSWAP vs PM: 0.41)", ""),
         (f"d/{n}", "focus place - x_f (m)", f"{foc['dx_error']:+.3f}", f"+-{0.1 * foc['wavelength']:.3f} (Lp/10)",
          f"{o['foc_wall']:.0f}"),

@@ -362,6 +362,33 @@ def spectral_stats(f, S, f_range=None):
             "tp_weighted": float(1.0 / fp), "tm01": m0 / m1, "tm02": math.sqrt(m0 / m2)}
 
 
+def band_energy_ratios(f, S, S_ref, edges):
+    """The measured over the reference variance in each frequency band: for consecutive
+    ``edges`` (Hz, increasing, >= 2 of them), sum S / sum S_ref over f_lo <= f < f_hi -- a
+    transfer function per band (1 where a sea arrives with its target energy; its square
+    root is the amplitude's ratio). S and S_ref are variance densities on the same f (e.g.
+    ``spectrum`` of a gauge and of the target sea's linear elevation there, so both carry the
+    same smoothing). Returns an array of len(edges) - 1 ratios; NaN where S_ref holds no
+    variance in the band (none of f in it)."""
+    f = _finite_1d("f", f, 2)
+    S = np.asarray(S, dtype=float)
+    S_ref = np.asarray(S_ref, dtype=float)
+    for name, arr in (("S", S), ("S_ref", S_ref)):
+        if arr.shape != f.shape or not np.all(np.isfinite(arr)) or np.any(arr < 0):
+            raise ValueError(f"{name} must be finite, >= 0 and of f's shape {f.shape}, got "
+                             f"shape {arr.shape}")
+    edges = _finite_1d("edges", edges, 2)
+    if not np.all(np.diff(edges) > 0):
+        raise ValueError(f"edges must be increasing (Hz), got {edges.tolist()}")
+    out = np.full(len(edges) - 1, np.nan)
+    for k in range(len(edges) - 1):
+        b = (f >= edges[k]) & (f < edges[k + 1])
+        ref = float(np.sum(S_ref[b]))
+        if ref > 0:
+            out[k] = float(np.sum(S[b])) / ref
+    return out
+
+
 def harmonic_amplitudes(t, eta, period, n_harmonics=2):
     """Complex amplitudes A_n (m) of the harmonics of ``period`` (s): least-squares fit of
     eta(t) = c + sum_{n=1..N} Re(A_n exp(i n w t)), w = 2 pi / period, over a record (any

@@ -613,20 +613,28 @@ def second_order_generation(paddle="piston", second_order=True, method="progress
             "value": abs(F), "reference": abs(B), **_cost(sim, t0, n0)}
 
 
+# the bands (units of the peak frequency) over which irregular_generation splits the energy
+IRREGULAR_BANDS = (0.5, 0.7, 1.0, 1.3, 1.6, 2.0, 3.0)
+
+
 def irregular_generation(spectrum="jonswap", hs=0.04, tp=1.0, gamma=3.3, paddle="piston",
                          depth=0.3, dx=None, scheme=None, n_peak_periods=100, gauge_depths=3.0,
-                         n_components=200, seed=0):
+                         n_components=200, seed=0, f_range=None):
     """An irregular sea from ``spectrum`` at a gauge ``gauge_depths`` depths from the paddle
-    over ``n_peak_periods`` peak periods (docs/physics.md, "Irregular and focused waves"):
+    over ``n_peak_periods`` peak periods (docs/physics.md, "Irregular and focused waves"),
+    its components over ``f_range`` Hz (default ``wavegen.irregular``'s 0.5-3 fp):
     Hm0 and Tp (``spectral_stats``, Tp the S^4-weighted peak) against the targets, and the
     measured spectrum against the target sea's: the components' linear elevation at the gauge
     put through the same Welch estimate, so both spectra carry the same smoothing.
 
     Returns ``hm0``, ``tp`` (measured), ``hm0_error``, ``tp_error`` (relative),
     ``shape_error`` (the L1 distance of S and S_target, each normalised to unit energy over
-    0.7-1.6 fp: 0 for the same shape, 2 for disjoint ones),
+    0.7-1.6 fp: 0 for the same shape, 2 for disjoint ones), ``band_edges`` (in units of fp,
+    ``IRREGULAR_BANDS``) and ``band_ratios`` (the measured energy over the target's in each
+    band, ``band_energy_ratios``: where the sea loses its height),
     ``f``, ``S``, ``S_target``, the target and the cost; ``error`` is ``hm0_error``."""
-    from .diagnostics import GaugeArray, spectral_stats, spectrum as welch_spectrum
+    from .diagnostics import (GaugeArray, band_energy_ratios, spectral_stats,
+                              spectrum as welch_spectrum)
     check_range("n_peak_periods", n_peak_periods, 10, 2000)
     dx = depth / 10 if dx is None else dx
     lam_p = theory.wavelength(tp, depth)
@@ -635,7 +643,8 @@ def irregular_generation(spectrum="jonswap", hs=0.04, tp=1.0, gamma=3.3, paddle=
     extra = {"gamma": gamma} if spectrum == "jonswap" else {}
     sc = scenes.wave_machine(dim=2, dx=dx, depth=depth, length=length, paddle=paddle,
                              motion=spectrum, hs=hs, tp=tp, n_components=n_components,
-                             seed=seed, absorber_length=lam_p, probes=(), scheme=scheme, **extra)
+                             seed=seed, absorber_length=lam_p, probes=(), scheme=scheme,
+                             f_range=f_range, **extra)
     signal = sc.meta["signal"]
     sim, t0, n0 = _start(sc)
     f_hi = float(signal.frequencies[-1])
@@ -653,8 +662,10 @@ def irregular_generation(spectrum="jonswap", hs=0.04, tp=1.0, gamma=3.3, paddle=
     # the band (0 for the same shape, 2 for disjoint ones)
     shape = float(np.sum(np.abs(S[band] / np.sum(S[band]) - S_t[band] / np.sum(S_t[band]))))
     hm0_err = st["hm0"] / hs - 1.0
+    bands = band_energy_ratios(f, S, S_t, np.asarray(IRREGULAR_BANDS) / tp)
     return {"hm0": st["hm0"], "tp": st["tp_weighted"], "hm0_error": hm0_err,
-            "tp_error": st["tp_weighted"] / tp - 1.0, "shape_error": shape, "f": f, "S": S,
+            "tp_error": st["tp_weighted"] / tp - 1.0, "shape_error": shape,
+            "band_edges": IRREGULAR_BANDS, "band_ratios": bands, "f": f, "S": S,
             "S_target": S_t, "hs": hs, "tp_target": tp, "hm0_components": signal.hm0,
             "hm0_target_at_gauge": spectral_stats(f, S_t)["hm0"], "error": hm0_err,
             "value": st["hm0"], "reference": hs, "t": t, "eta": eta, **_cost(sim, t0, n0)}

@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 
-from solver.diagnostics import (GaugeArray, free_second_harmonic, harmonic_amplitudes,
+from solver.diagnostics import (GaugeArray, band_energy_ratios, free_second_harmonic, harmonic_amplitudes,
                                 reflection_three_gauge, reflection_two_gauge,
                                 regular_wave_separation, spectral_stats, spectrum)
 from solver.theory import wavenumber
@@ -91,6 +91,33 @@ def test_regular_wave_separation_short_window(toward):
     with pytest.raises(ValueError, match="cannot separate"):
         regular_wave_separation(t, etas[:, :2] if toward == "-x" else etas[:len(t), :2],
                                 [0.0, math.pi / wavenumber(PERIOD, DEPTH)], PERIOD, DEPTH)
+
+
+def test_band_energy_ratios_find_a_band_that_lost_energy():
+    """A sea whose components between 1.0 and 1.4 Hz arrive at half their amplitude against
+    its target: band_energy_ratios reads 0.25 there and 1 elsewhere (within 5 %: the Welch
+    window leaks a little across the band edges), NaN in a band that holds no frequency, and
+    rejects edges that do not increase."""
+    rng = np.random.default_rng(7)
+    fi = np.linspace(0.4, 2.0, 160)
+    a = np.full(fi.shape, 0.002)
+    phase = rng.uniform(0, 2 * math.pi, fi.shape)
+    t = np.arange(0, 600, 0.05)
+    lost = np.where((fi > 1.02) & (fi < 1.38), 0.5, 1.0)
+    eta_t = (a * np.cos(2 * math.pi * np.outer(t, fi) + phase)).sum(axis=1)
+    eta = (lost * a * np.cos(2 * math.pi * np.outer(t, fi) + phase)).sum(axis=1)
+    f, S = spectrum(t, eta, nperseg=2048)
+    _, S_t = spectrum(t, eta_t, nperseg=2048)
+    r = band_energy_ratios(f, S, S_t, [0.5, 0.95, 1.05, 1.35, 1.45, 1.9, 3.0, 10.5, 12.0])
+    assert r[0] == pytest.approx(1.0, rel=0.05)
+    assert r[2] == pytest.approx(0.25, rel=0.05)
+    assert r[4] == pytest.approx(1.0, rel=0.05)
+    assert 0.25 < r[1] < 1.0 and 0.25 < r[3] < 1.0     # bands across an edge of the loss
+    assert np.isnan(r[7])                                # above Nyquist (10 Hz)
+    with pytest.raises(ValueError, match="edges must be increasing"):
+        band_energy_ratios(f, S, S_t, [1.0, 0.5])
+    with pytest.raises(ValueError, match="S_ref must be"):
+        band_energy_ratios(f, S, S_t[:-1], [0.5, 1.0])
 
 
 def test_irregular_sea_spectral_stats():

@@ -46,14 +46,21 @@ def test_second_order_generation_suppresses_the_free_harmonic(second_order_runs)
 
 def test_irregular_sea_keeps_its_peak_period_and_spectrum():
     """JONSWAP (Hs 0.04 m, Tp 1 s, gamma 3.3) over 100 peak periods, gauge at 3 depths.
-    Tp (S^4-weighted peak) within 5 % (measured -0.95 %). Hm0 at d/10 is 13.2 % low (22 %
-    before the delta term's hydrostatic fix; -10 % at d/20 before it): the fast preset's own
-    loss and the paddle's near-field deficit (~5 % for a regular wave at 3 d, docs/results.md
-    "Where the paddle's wave height goes") -- the speed-against-error issue's gap, not the
-    generation's: the components' own Hm0 is exact (tests/test_wavegen.py)."""
+    Tp (S^4-weighted peak) within 5 % (measured -1.0 %). Hm0 at d/10 is 11.9 % low (-9.0 % at
+    d/20): the energy split by band (docs/results.md, "Where the irregular sea's height goes")
+    puts 9 of its 22 points of lost energy in the peak band (0.7-1.3 fp keeps 0.86-0.92: a
+    regular wave's loss over a long record) and 13 above 1.3 fp (the short components keep
+    0.1-0.6 of theirs: the kernel against their wavelength) -- the speed-against-error
+    issue's gap, not the generation's: the components' own Hm0 is exact
+    (tests/test_wavegen.py)."""
     r = validation.irregular_generation(dx=0.03, scheme=FAST)
     assert abs(r["tp_error"]) < 0.05
     assert -0.2 < r["hm0_error"] < 0.0
+    # the peak band arrives with most of its energy (0.86 / 0.92 measured in 1.0-1.3 / 0.7-1.0 fp)
+    edges = np.asarray(r["band_edges"])
+    ratios = r["band_ratios"]
+    peak = (edges[:-1] >= 0.7) & (edges[1:] <= 1.3)
+    assert np.all(ratios[peak] > 0.75)
     # the shape over 0.7-1.6 fp (each spectrum normalised to unit energy there; L1
     # distance 0 = same shape, 2 = disjoint): 0.091 from the target sea's (measured at d/10;
     # 0.18 before the hydrostatic fix), and nearer JONSWAP's than Pierson-Moskowitz's (the
