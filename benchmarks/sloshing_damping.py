@@ -2,7 +2,7 @@
 layers of water: the presets' modes 1-3, and controlled runs on mode 1 around the old fast
 preset (d/10, c0 = 5 sqrt(g d), alpha = 0.05, delta = 0.1) that split the damping into its
 causes (artificial viscosity, density diffusion, sound speed, resolution, amplitude,
-settling time).
+settling time); and controlled runs on modes 2-3 around the fast preset (``fast: ...``).
 
     python benchmarks/sloshing_damping.py [--out benchmarks/results]
 
@@ -21,7 +21,10 @@ def runs():
     out = []
     for name, pre in (("fast preset", PRESETS["fast"]), ("old fast preset",
                                                          {"dx_over_depth": 0.1, "scheme": OLD_FAST}),
-                      ("accurate preset", PRESETS["accurate"])):
+                      ("accurate preset", PRESETS["accurate"]),
+                      ("accurate preset + wall gradient",
+                       dict(PRESETS["accurate"], scheme=dict(PRESETS["accurate"]["scheme"],
+                                                             wall_pressure_gradient="renormalised")))):
         for mode in (1, 2, 3):
             out.append((name, mode, pre["scheme"], {"dx": 0.3 * pre["dx_over_depth"]}))
     ctl = [("old fast preset, 16 periods", {}, {}),
@@ -37,19 +40,47 @@ def runs():
         kw = {"dx": 0.03, "n_periods": 16.0}
         kw.update(extra)
         out.append((name, 1, dict(OLD_FAST, **sch), kw))
+    # controlled runs on modes 2-3 around the fast preset (12 periods, as its rows): one change
+    # each, then every dissipation term off together (wall_alpha_min: the floor under the
+    # walls' artificial viscosity, solver.schemes.wcsph.WALL_ALPHA_MIN, patched for the run)
+    fast = PRESETS["fast"]["scheme"]
+    ctl2 = [("fast: alpha = 0", {"alpha": 0.0}, {}),
+            ("fast: delta = 0.02", {"delta": 0.02}, {}),
+            ("fast: no wall viscosity floor", {}, {"wall_alpha_min": 0.0}),
+            ("fast: alpha 0, delta 0.02, no floor", {"alpha": 0.0, "delta": 0.02},
+             {"wall_alpha_min": 0.0}),
+            ("fast: a = 0.025 d", {}, {"amplitude": 0.0075}),
+            ("fast: cfl = 0.4", {"cfl": 0.4}, {}),
+            ("fast: support = 3.5 dx", {"support": 3.5}, {}),
+            ("fast: d/20", {}, {"dx": 0.015})]
+    for mode in (2, 3):
+        for name, sch, extra in ctl2:
+            kw = {"dx": 0.03}
+            kw.update(extra)
+            out.append((name, mode, dict(fast, **sch), kw))
     return out
 
 
 def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--out", default=os.path.join(HERE, "results"))
+    p.add_argument("--only", nargs="*", default=None, help="run names to run (substring match)")
+    p.add_argument("--name", default="sloshing_damping", help="output file stem")
     a = p.parse_args(argv)
     from solver.validation import sloshing_damping
     lines = []
     t_all = time.perf_counter()
+    from solver.schemes import wcsph
+    floor = wcsph.WALL_ALPHA_MIN
     for name, mode, sch, kw in runs():
+        if a.only and not any(o in name for o in a.only):
+            continue
         kw = dict({"n_periods": 12.0}, **kw)
-        r = sloshing_damping(mode=mode, scheme=sch, **kw)
+        wcsph.WALL_ALPHA_MIN = kw.pop("wall_alpha_min", floor)   # read when a step is built
+        try:
+            r = sloshing_damping(mode=mode, scheme=sch, **kw)
+        finally:
+            wcsph.WALL_ALPHA_MIN = floor
         print(f"{name:34s} mode {mode} d/{0.3 / kw['dx']:.0f}: zeta {r['zeta']:.4f} = "
               f"{r['ratio']:.0f}x laminar ({r['reference']:.1e}), period {r['period']:.3f} s vs "
               f"{r['period_reference']:.3f} s; first / second half of the record zeta "
@@ -60,8 +91,10 @@ def main(argv=None):
                      f"{r['ratio']:.0f}x | "
                      f"{100 * (r['period'] / r['period_reference'] - 1):+.1f} % |")
     os.makedirs(a.out, exist_ok=True)
-    with open(os.path.join(a.out, "sloshing_damping.md"), "w") as f:
-        f.write(f"Command: `python benchmarks/sloshing_damping.py` ({time.perf_counter() - t_all:.0f}"
+    args = ((" --only " + " ".join(f'"{o}"' for o in a.only)) if a.only else "") + (
+        f" --name {a.name}" if a.name != "sloshing_damping" else "")
+    with open(os.path.join(a.out, f"{a.name}.md"), "w") as f:
+        f.write(f"Command: `python benchmarks/sloshing_damping.py{args}` ({time.perf_counter() - t_all:.0f}"
                 f" s). 1.2 m x 0.3 m tank, settled 1 s, a = 0.05 d, laminar reference "
                 f"`theory.sloshing_damping_ratio` (nu = 1e-6 m^2/s).\n\n")
         f.write("| run | mode | d/dx | periods | zeta | first / second half | over laminar | period vs theory |\n")

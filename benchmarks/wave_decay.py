@@ -9,8 +9,10 @@ preset, alpha = 0.05 and delta = 0.1, as the reference), piston and flap at T = 
 (kd 1.37) and 1.5 s (kd 0.80), and a set of *controlled runs* around the old fast preset
 (d/10, c0 = 5 sqrt(g d), alpha = 0.05), each changing one thing: the artificial viscosity, the
 density diffusion, the sound speed, the Courant number, the kernel support (neighbours), the
-resolution, and the probe's width (the measurement itself). Prints one line per run and
-writes wave_decay.{csv,md}.
+resolution, and the probe's width (the measurement itself); and controlled runs around the
+fast preset at kd 0.8 (``kd 0.8 control: ...``: alpha 0, delta 0.02, H 0.03 d, cfl 0.4,
+c0 = 10 sqrt(g d), no floor under the walls' artificial viscosity, d/20). Prints one line per
+run and writes wave_decay.{csv,md}.
 """
 import argparse
 import csv
@@ -48,7 +50,19 @@ def runs(quick):
     out.append(("probe half-width 1 dx", "piston", 1.0, d / 10, FAST, {"probe_half_width": d / 10}))
     if not quick:
         out += [("d/20, old fast settings", "piston", 1.0, d / 20, FAST, {}),
-                ("accurate preset (d/30)", "piston", 1.0, d / 30, accurate, {})]
+                ("accurate preset (d/30)", "piston", 1.0, d / 30, accurate, {}),
+                ("accurate preset + wall gradient (d/30)", "piston", 1.0, d / 30,
+                 dict(accurate, wall_pressure_gradient="renormalised"), {})]
+        # controlled runs around the fast preset at kd 0.8 (T = 1.5 s), piston: one change each
+        for name, sch, extra, dxr in (
+                ("alpha=0", dict(new_fast, alpha=0.0), {}, d / 10),
+                ("delta=0.02", dict(new_fast, delta=0.02), {}, d / 10),
+                ("H=0.03 d", new_fast, {"height_over_depth": 0.03}, d / 10),
+                ("cfl=0.4", dict(new_fast, cfl=0.4), {}, d / 10),
+                ("c0=10 sqrt(gd)", dict(new_fast, c0_factor=10.0), {}, d / 10),
+                ("no wall viscosity floor", new_fast, {"wall_alpha_min": 0.0}, d / 10),
+                ("d/20", new_fast, {}, d / 20)):
+            out.append((f"kd 0.8 control: {name}", "piston", 1.5, dxr, sch, extra))
     return out
 
 
@@ -59,12 +73,19 @@ def main(argv=None):
     p.add_argument("--out", default=os.path.join(HERE, "results"))
     a = p.parse_args(argv)
     from solver.validation import wave_decay
+    from solver.schemes import wcsph
+    floor = wcsph.WALL_ALPHA_MIN
     rows = []
     t_all = time.perf_counter()
     for name, paddle, T, dx, scheme, extra in runs(a.quick):
         if a.only and not any(o in name for o in a.only):
             continue
-        r = wave_decay(paddle=paddle, period=T, dx=dx, scheme=scheme, **extra)
+        extra = dict(extra)
+        wcsph.WALL_ALPHA_MIN = extra.pop("wall_alpha_min", floor)   # read when a step is built
+        try:
+            r = wave_decay(paddle=paddle, period=T, dx=dx, scheme=scheme, **extra)
+        finally:
+            wcsph.WALL_ALPHA_MIN = floor
         row = {"run": name, "paddle": paddle, "period_s": T, "kd": round(r["kd"], 3),
                "d_over_dx": round(0.3 / dx), "decay_per_wavelength": r["decay_per_wavelength"],
                "loss_over_8_wavelengths": r["loss_over"], "first_vs_biesel": r["first_vs_biesel"],
@@ -84,7 +105,8 @@ def main(argv=None):
         w.writeheader()
         w.writerows(rows)
     with open(os.path.join(a.out, f"{tag}.md"), "w") as f:
-        f.write(f"Command: `python benchmarks/wave_decay.py{' --quick' if a.quick else ''}` "
+        only = (" --only " + " ".join(f'"{o}"' for o in a.only)) if a.only else ""
+        f.write(f"Command: `python benchmarks/wave_decay.py{' --quick' if a.quick else ''}{only}` "
                 f"({time.perf_counter() - t_all:.0f} s). d = 0.3 m, H = 0.1 d, probes every half "
                 f"wavelength from 3 d out to 8 wavelengths beyond.\n\n")
         f.write("| run | paddle | T (s) | kd | d/dx | height lost per wavelength | over 8 wavelengths | H at 3 d vs Biesel | particles | wall s / sim s |\n")
