@@ -71,6 +71,7 @@ def main(argv=None):
     p.add_argument("--quick", action="store_true")
     p.add_argument("--only", nargs="*", default=None, help="run names to run (substring match)")
     p.add_argument("--out", default=os.path.join(HERE, "results"))
+    p.add_argument("--name", default=None, help="output file stem (default wave_decay[_quick])")
     a = p.parse_args(argv)
     from solver.validation import wave_decay
     from solver.schemes import wcsph
@@ -99,13 +100,14 @@ def main(argv=None):
     if not rows:
         return
     os.makedirs(a.out, exist_ok=True)
-    tag = "wave_decay_quick" if a.quick else "wave_decay"
+    tag = a.name or ("wave_decay_quick" if a.quick else "wave_decay")
     with open(os.path.join(a.out, f"{tag}.csv"), "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=list(rows[0]))
         w.writeheader()
         w.writerows(rows)
     with open(os.path.join(a.out, f"{tag}.md"), "w") as f:
-        only = (" --only " + " ".join(f'"{o}"' for o in a.only)) if a.only else ""
+        only = ((" --only " + " ".join(f'"{o}"' for o in a.only)) if a.only else "") + (
+            f" --name {a.name}" if a.name else "")
         f.write(f"Command: `python benchmarks/wave_decay.py{' --quick' if a.quick else ''}{only}` "
                 f"({time.perf_counter() - t_all:.0f} s). d = 0.3 m, H = 0.1 d, probes every half "
                 f"wavelength from 3 d out to 8 wavelengths beyond.\n\n")
