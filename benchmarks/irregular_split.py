@@ -27,6 +27,7 @@ import numpy as np
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.dirname(HERE))
+sys.path.insert(0, HERE)
 
 SMALL = {"hs": 0.01}
 CASES = {
@@ -51,15 +52,10 @@ CASES = {
 def run_irregular(scheme=None, wall_alpha_min=None, dx=0.03, **kw):
     from sph_gym.presets import PRESETS
     from solver import validation
-    from solver.schemes import wcsph
+    from _controls import wall_alpha_floor
     sch = dict(PRESETS["fast"]["scheme"], **(scheme or {}))
-    floor = wcsph.WALL_ALPHA_MIN
-    if wall_alpha_min is not None:
-        wcsph.WALL_ALPHA_MIN = wall_alpha_min       # read when the step's Params are built
-    try:
+    with wall_alpha_floor(wall_alpha_min):
         return validation.irregular_generation(dx=dx, scheme=sch, **kw)
-    finally:
-        wcsph.WALL_ALPHA_MIN = floor
 
 
 def run_regular(period=0.87, height=0.01, duration=60.0, window=8.0):

@@ -77,7 +77,7 @@ def run(paddle="piston", d_over_dx=10, hod=0.1, period=1.0, t_shift=0.0, wall_al
     from sph_gym.presets import PRESETS
     from solver import scenes, theory
     from solver.diagnostics import harmonic_fit, wall_extent
-    from solver.schemes import wcsph
+    from _controls import wall_alpha_floor
     from solver.simulation import Simulation
     d, T = 0.3, period
     dx = d / d_over_dx
@@ -87,16 +87,11 @@ def run(paddle="piston", d_over_dx=10, hod=0.1, period=1.0, t_shift=0.0, wall_al
     span = (1.5 * d, 1.5 * d + lam)                 # the kinetic energy's span
     xs = d * np.arange(0.25, span[1] / d + 1e-9, 0.25)
     scheme = dict(PRESETS["fast"]["scheme"], **scheme_changes)
-    floor = wcsph.WALL_ALPHA_MIN
-    if wall_alpha_min is not None:
-        wcsph.WALL_ALPHA_MIN = wall_alpha_min       # read when the step's Params are built
-    try:
+    with wall_alpha_floor(wall_alpha_min):
         sc = scenes.wave_machine(dim=2, dx=dx, depth=d, length=3 * d + 5 * lam, paddle=paddle,
                                  period=T, stroke=S, absorber=True, absorber_length=lam,
                                  probes=(), scheme=scheme)
-        sim = Simulation(sc)
-    finally:
-        wcsph.WALL_ALPHA_MIN = floor
+        sim = Simulation(sc)     # the floor is read when the step is built
     sim.advance(sim.stable_dt())
     t0 = time.perf_counter()
     ramp = next(p for p in sc.planes if p.name == "paddle").motion.ramp

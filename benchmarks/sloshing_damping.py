@@ -70,17 +70,13 @@ def main(argv=None):
     from solver.validation import sloshing_damping
     lines = []
     t_all = time.perf_counter()
-    from solver.schemes import wcsph
-    floor = wcsph.WALL_ALPHA_MIN
+    from _controls import wall_alpha_floor
     for name, mode, sch, kw in runs():
         if a.only and not any(o in name for o in a.only):
             continue
         kw = dict({"n_periods": 12.0}, **kw)
-        wcsph.WALL_ALPHA_MIN = kw.pop("wall_alpha_min", floor)   # read when a step is built
-        try:
+        with wall_alpha_floor(kw.pop("wall_alpha_min", None)):
             r = sloshing_damping(mode=mode, scheme=sch, **kw)
-        finally:
-            wcsph.WALL_ALPHA_MIN = floor
         print(f"{name:34s} mode {mode} d/{0.3 / kw['dx']:.0f}: zeta {r['zeta']:.4f} = "
               f"{r['ratio']:.0f}x laminar ({r['reference']:.1e}), period {r['period']:.3f} s vs "
               f"{r['period_reference']:.3f} s; first / second half of the record zeta "

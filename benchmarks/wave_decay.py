@@ -74,19 +74,15 @@ def main(argv=None):
     p.add_argument("--name", default=None, help="output file stem (default wave_decay[_quick])")
     a = p.parse_args(argv)
     from solver.validation import wave_decay
-    from solver.schemes import wcsph
-    floor = wcsph.WALL_ALPHA_MIN
+    from _controls import wall_alpha_floor
     rows = []
     t_all = time.perf_counter()
     for name, paddle, T, dx, scheme, extra in runs(a.quick):
         if a.only and not any(o in name for o in a.only):
             continue
         extra = dict(extra)
-        wcsph.WALL_ALPHA_MIN = extra.pop("wall_alpha_min", floor)   # read when a step is built
-        try:
+        with wall_alpha_floor(extra.pop("wall_alpha_min", None)):
             r = wave_decay(paddle=paddle, period=T, dx=dx, scheme=scheme, **extra)
-        finally:
-            wcsph.WALL_ALPHA_MIN = floor
         row = {"run": name, "paddle": paddle, "period_s": T, "kd": round(r["kd"], 3),
                "d_over_dx": round(0.3 / dx), "decay_per_wavelength": r["decay_per_wavelength"],
                "loss_over_8_wavelengths": r["loss_over"], "first_vs_biesel": r["first_vs_biesel"],
