@@ -3,6 +3,8 @@ layers of water: the presets' modes 1-3, and controlled runs on mode 1 around th
 preset (d/10, c0 = 5 sqrt(g d), alpha = 0.05, delta = 0.1) that split the damping into its
 causes (artificial viscosity, density diffusion, sound speed, resolution, amplitude,
 settling time); and controlled runs on modes 2-3 around the fast preset (``fast: ...``).
+The fast preset with the limited Riemann dissipation instead of the pairs' artificial
+viscosity is a row set of its own ("fast preset, Riemann dissipation").
 
     python benchmarks/sloshing_damping.py [--out benchmarks/results]
 
@@ -21,6 +23,9 @@ def runs():
     out = []
     for name, pre in (("fast preset", PRESETS["fast"]), ("old fast preset",
                                                          {"dx_over_depth": 0.1, "scheme": OLD_FAST}),
+                      ("fast preset, Riemann dissipation",
+                       dict(PRESETS["fast"], scheme=dict(PRESETS["fast"]["scheme"],
+                                                         dissipation="riemann"))),
                       ("accurate preset", PRESETS["accurate"]),
                       ("accurate preset + wall gradient",
                        dict(PRESETS["accurate"], scheme=dict(PRESETS["accurate"]["scheme"],

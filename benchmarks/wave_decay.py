@@ -11,8 +11,9 @@ preset, alpha = 0.05 and delta = 0.1, as the reference), piston and flap at T = 
 density diffusion, the sound speed, the Courant number, the kernel support (neighbours), the
 resolution, and the probe's width (the measurement itself); and controlled runs around the
 fast preset at kd 0.8 (``kd 0.8 control: ...``: alpha 0, delta 0.02, H 0.03 d, cfl 0.4,
-c0 = 10 sqrt(g d), no floor under the walls' artificial viscosity, d/20). Prints one line per
-run and writes wave_decay.{csv,md}.
+c0 = 10 sqrt(g d), no floor under the walls' artificial viscosity, d/20, second-order
+generation at H 0.1 d and 0.03 d) and at kd 1.37 (``kd 1.37 control: ...``: second-order
+generation, H 0.03 d). Prints one line per run and writes wave_decay.{csv,md}.
 """
 import argparse
 import csv
@@ -34,6 +35,11 @@ def runs(quick):
            ("old fast preset", "piston", 1.0, d / 10, FAST, {}),
            ("old fast preset", "flap", 1.0, d / 10, FAST, {})]
     if not quick:
+        # the limited Riemann dissipation in place of the pairs' artificial viscosity (the
+        # walls keep alpha), the fast preset otherwise
+        riemann = dict(new_fast, dissipation="riemann")
+        out += [("fast preset, Riemann dissipation", paddle, T, d / 10, riemann, {})
+                for T in (1.0, 1.5) for paddle in ("piston", "flap")]
         out += [("fast preset", "piston", 1.5, d / 10, new_fast, {}),
                 ("fast preset", "flap", 1.5, d / 10, new_fast, {}),
                 ("old fast preset", "piston", 1.5, d / 10, FAST, {}),
@@ -61,8 +67,16 @@ def runs(quick):
                 ("cfl=0.4", dict(new_fast, cfl=0.4), {}, d / 10),
                 ("c0=10 sqrt(gd)", dict(new_fast, c0_factor=10.0), {}, d / 10),
                 ("no wall viscosity floor", new_fast, {"wall_alpha_min": 0.0}, d / 10),
-                ("d/20", new_fast, {}, d / 20)):
+                ("d/20", new_fast, {}, d / 20),
+                ("second-order generation", new_fast, {"motion": "second_order"}, d / 10),
+                ("second order, H=0.03 d", new_fast,
+                 {"motion": "second_order", "height_over_depth": 0.03}, d / 10)):
             out.append((f"kd 0.8 control: {name}", "piston", 1.5, dxr, sch, extra))
+        # the same two at kd 1.37, where the target is met with first-order generation
+        out += [("kd 1.37 control: second-order generation", "piston", 1.0, d / 10, new_fast,
+                 {"motion": "second_order"}),
+                ("kd 1.37 control: H=0.03 d", "piston", 1.0, d / 10, new_fast,
+                 {"height_over_depth": 0.03})]
     return out
 
 
@@ -87,6 +101,8 @@ def main(argv=None):
                "d_over_dx": round(0.3 / dx), "decay_per_wavelength": r["decay_per_wavelength"],
                "loss_over_8_wavelengths": r["loss_over"], "first_vs_biesel": r["first_vs_biesel"],
                "n": r["n"], "wall_s": r["wall_s"], "wall_per_sim_s": r["wall_per_sim_s"],
+               "motion": extra.get("motion", "sine"),
+               "height_over_depth": extra.get("height_over_depth", 0.1),
                "H_mm": " ".join(f"{1e3 * h:.2f}" for h in r["H"])}
         rows.append(row)
         print(f"{name:28s} {paddle:6s} T={T:.1f} s d/{row['d_over_dx']}: "

@@ -11,7 +11,7 @@ import time
 import numpy as np
 
 from . import scenes, theory, wavemakers
-from .checks import check_int, check_range
+from .checks import check_choice, check_int, check_range
 from .diagnostics import dominant_period, front_position, harmonic_fit, martin_moyce, wave_height
 from .eos import SPRAY_DEFICIT
 from .simulation import Simulation
@@ -220,10 +220,16 @@ def hydrostatic(depth=0.3, length=0.6, dx=None, dim=2, physics=None, scheme=None
 
 
 def wave_decay(paddle="piston", period=1.0, depth=0.3, dx=None, physics=None, scheme=None,
-               height_over_depth=0.1, n_wavelengths=8.0, x0_depths=3.0, probe_half_width=None):
+               height_over_depth=0.1, n_wavelengths=8.0, x0_depths=3.0, probe_half_width=None,
+               motion="sine"):
     """Regular waves down a long flume: the height at probes every half wavelength from
     ``x0_depths`` depths out to ``n_wavelengths`` wavelengths beyond, against its value at the
     first probe and against Biesel.
+
+    ``motion``: "sine" (first-order generation, default) or "second_order" (the paddle adds
+    the superharmonic that suppresses the free second harmonic, ``wavegen.SecondOrder``; a
+    first-order paddle's free second harmonic beats with the bound one and exchanges energy
+    with the first harmonic along the flume, which is physics, not numerical loss).
 
     The flume is the probe span plus one wavelength of absorbing zone; each probe's height is
     the first harmonic over three periods once the wave train has arrived there (front at the
@@ -236,12 +242,13 @@ def wave_decay(paddle="piston", period=1.0, depth=0.3, dx=None, physics=None, sc
     lam = theory.wavelength(period, depth)
     cg = theory.group_velocity(period, depth)
     S = theory.stroke_for_height(paddle, height_over_depth * depth, period, depth)
+    check_choice("motion", motion, ("sine", "second_order"))
     x0 = x0_depths * depth
     xs = x0 + 0.5 * lam * np.arange(int(round(2 * n_wavelengths)) + 1)
     length = xs[-1] + 0.5 * lam + lam
     sc = scenes.wave_machine(dim=2, dx=dx, depth=depth, length=length, paddle=paddle,
                              period=period, stroke=S, absorber=True, absorber_length=lam,
-                             probes=tuple(xs), physics=physics, scheme=scheme)
+                             probes=tuple(xs), physics=physics, scheme=scheme, motion=motion)
     sim, t0, n0 = _start(sc)
     ramp = next(p for p in sc.planes if p.name == "paddle").motion.ramp
     t_on = xs / cg + 2 * period + ramp          # each probe's window start

@@ -8,8 +8,10 @@ from sph_gym.presets import PRESETS
 
 
 # the limited Riemann dissipation (WCSPH(dissipation="riemann")) on every hard case but the
-# still tanks: its quadratic damping leaves the settling currents at 0.055 m/s, three times the
-# 1 % sqrt(g d) bound (docs/results.md, "Why waves decay at the fast preset")
+# still tanks at the scenes' settings: there its quadratic damping left the settling currents
+# at 0.055 m/s (c0 = 5 sqrt(g d), delta 0.1), three times the 1 % sqrt(g d) bound
+# (docs/results.md, "Why waves decay at the fast preset"); at the fast preset (FAST_RIEMANN
+# below) the still tank settles (0.005 m/s)
 RIEMANN = {"dissipation": "riemann"}
 # the environments' fast preset on the cases at their resolution (d/10-d/12, walls driven hard,
 # a still tank): its low dissipation must not cost stability
@@ -28,18 +30,22 @@ RENORM_CASES = ("bang_bang_wall", "flap_large_angle", "still_tank_coarse")
 # flap's hinge and a coarse still tank (all 30 cases pass with it; these three in the suite)
 FAST_PGRAD = dict(FAST, wall_pressure_gradient="renormalised")
 PGRAD_CASES = ("bang_bang_wall", "flap_large_angle", "still_tank_coarse")
+# the fast preset with the Riemann dissipation (tests/test_riemann.py): the fast preset's
+# cases (the flap's hinge 9.8 % bulk compression against its scaled bound 10.2 %)
+FAST_RIEMANN = dict(FAST, dissipation="riemann")
 CASES = ([(name, None) for name in sorted(validation.HARD_CASES)]
          + [(name, RIEMANN) for name in sorted(validation.HARD_CASES)
             if not name.startswith("still_tank")]
          + [(name, FAST) for name in FAST_CASES] + [("still_tank", RIEMANN_FLOOR)]
          + [(name, FAST_RENORM) for name in RENORM_CASES]
-         + [(name, FAST_PGRAD) for name in PGRAD_CASES])
+         + [(name, FAST_PGRAD) for name in PGRAD_CASES]
+         + [(name, FAST_RIEMANN) for name in FAST_CASES])
 
 
 def _label(scheme):
     return {None: "artificial", id(RIEMANN): "riemann", id(RIEMANN_FLOOR): "riemann-floor",
             id(FAST): "fast", id(FAST_RENORM): "fast-renormalised",
-            id(FAST_PGRAD): "fast-wall-gradient"}[None if scheme is None
+            id(FAST_PGRAD): "fast-wall-gradient", id(FAST_RIEMANN): "fast-riemann"}[None if scheme is None
                                                                      else id(scheme)]
 
 
