@@ -13,7 +13,9 @@ resolution, and the probe's width (the measurement itself); and controlled runs 
 fast preset at kd 0.8 (``kd 0.8 control: ...``: alpha 0, delta 0.02, H 0.03 d, cfl 0.4,
 c0 = 10 sqrt(g d), no floor under the walls' artificial viscosity, d/20, second-order
 generation at H 0.1 d and 0.03 d) and at kd 1.37 (``kd 1.37 control: ...``: second-order
-generation, H 0.03 d). Prints one line per run and writes wave_decay.{csv,md}.
+generation, H 0.03 d) and around the accurate preset (``accurate control: ...``: the fast
+preset's alpha and delta, the Riemann dissipation, H 0.03 d). Prints one line per run and
+writes wave_decay.{csv,md}.
 """
 import argparse
 import csv
@@ -59,6 +61,12 @@ def runs(quick):
                 ("accurate preset (d/30)", "piston", 1.0, d / 30, accurate, {}),
                 ("accurate preset + wall gradient (d/30)", "piston", 1.0, d / 30,
                  dict(accurate, wall_pressure_gradient="renormalised"), {})]
+        # controlled runs around the accurate preset (d/30, piston, kd 1.37): one change each
+        for name, sch, extra in (
+                ("the fast preset's alpha 0.005 and delta 0.05", dict(accurate, alpha=0.005, delta=0.05), {}),
+                ("Riemann dissipation", dict(accurate, dissipation="riemann"), {}),
+                ("H=0.03 d", accurate, {"height_over_depth": 0.03})):
+            out.append((f"accurate control: {name}", "piston", 1.0, d / 30, sch, extra))
         # controlled runs around the fast preset at kd 0.8 (T = 1.5 s), piston: one change each
         for name, sch, extra, dxr in (
                 ("alpha=0", dict(new_fast, alpha=0.0), {}, d / 10),

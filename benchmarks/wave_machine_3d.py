@@ -1,7 +1,8 @@
 """The paper's 3-D wave machine (9,880 particles, 6 s; ``scenes.wave_machine(dim=3)``) end to
-end at several scheme settings: its scene's own (c0 = 10 sqrt(g d), cfl 0.4, alpha 0.02,
-delta 0.1), the doubled time step, and the environments' fast preset (c0 = 7 sqrt(g d), cfl
-0.8, alpha 0.005, delta 0.05) -- issue 11's target is 30 wall s on 2 threads. Each run is a
+end at several scheme settings: its scene's own (c0 = 10 sqrt(g d), cfl 0.8 -- the piston
+wave machine's since session 22, ``scenes.WAVE_MACHINE_CFL`` --, alpha 0.02, delta 0.1), the
+same at the scheme's cfl 0.4 (the scene's before), and the environments' fast preset
+(c0 = 7 sqrt(g d), cfl 0.8, alpha 0.005, delta 0.05) -- issue 11's target is 30 wall s on 2 threads. Each run is a
 fresh process (threads are per process), compile excluded, best of ``--repeats``; each figure
 is paired with the run's errors: the largest density error at the end (``density_error``),
 the free surface's mean level against the still water's (volume kept) and the wall's first
@@ -22,8 +23,8 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
 
 CASES = {
-    "scene's own (c0 10, cfl 0.4, alpha 0.02, delta 0.1)": None,
-    "cfl 0.8": {"cfl": 0.8},
+    "scene's own (c0 10, cfl 0.8, alpha 0.02, delta 0.1)": None,
+    "cfl 0.4 (the scene's before session 22)": {"cfl": 0.4},
     "fast preset (c0 7, cfl 0.8, alpha 0.005, delta 0.05)": "fast",
 }
 

@@ -21,6 +21,14 @@ MARTIN_MOYCE_A = 0.05715   # m: the 2.25 in column base of Martin & Moyce (1952)
 # a zone reflects like a wall; 2 omega damps a wave within the zone while the quadratic ramp
 # keeps the reflection at its start small; 5 omega reflected ~10 %)
 ABSORBER_SIGMA_OVER_OMEGA = 2.0
+# the wave machine's default Courant number per wavemaker (its scheme's other defaults are the
+# scenes' alpha 0.02, delta 0.1, c0 = 10 sqrt(g d)): a piston's waves are as accurate at 0.8
+# as at the scheme's 0.4 for half the steps (d/20 Biesel -2.99 against -3.01 %; the paper's
+# 3-D machine's density error 1.02 % at both, its wave 31.7 against 31.8 mm; the piston hard
+# cases hold at 0.8), while a flap driven to +-27 degrees compresses 6.2 % at 0.8 against its
+# 5 % bound at the scene's c0 (docs/results.md, "The fast preset's time step"), so it keeps 0.4
+# (as does any wavemaker not listed)
+WAVE_MACHINE_CFL = {"piston": 0.8, "flap": 0.4}
 
 _dim = check_dim
 
@@ -184,6 +192,16 @@ def double_dam_break(dim=2, dx=None, column_width=None, column_height=None, tank
                  meta=dict(column_width=a, column_height=b, tank_length=L, tank_height=Ht))
 
 
+def _wave_machine_scheme(scheme, paddle):
+    """The wave machine's scheme settings: the scenes' alpha 0.02 and delta 0.1 and, for the
+    WCSPH scheme (whose cfl bounds the acoustic step; IISPH's bounds the flow's and keeps its
+    own), ``WAVE_MACHINE_CFL``'s Courant number for ``paddle``."""
+    defaults = {"alpha": 0.02, "delta": 0.1}
+    if scheme is None or (isinstance(scheme, dict) and scheme.get("name", "wcsph") == "wcsph"):
+        defaults["cfl"] = WAVE_MACHINE_CFL.get(paddle, 0.4)
+    return scheme_from(scheme, **defaults)
+
+
 # wave settings each motion takes (solver.wavegen), beside period / stroke / ramp
 _WAVE_KEYS = {
     "sine": ("height",),
@@ -270,7 +288,9 @@ def wave_machine(dim=2, dx=None, depth=None, length=None, paddle="piston", perio
     within +-``stroke`` (m, default twice the signal's reach) and ``max_speed`` / ``max_accel``.
 
     2-D default: depth 0.3 m, length 4 m, T = 1 s (kd = 1.37), S = 0.02 m (H = 0.026 m by Biesel),
-    dx = depth/20. 3-D default: the paper's wave machine -- 0.8 x 0.3 m tank with 0.15 m of
+    dx = depth/20. Scheme defaults: alpha 0.02, delta 0.1 and the Courant number of
+    ``WAVE_MACHINE_CFL`` (0.8 for a piston, 0.4 for a flap); ``scheme`` overrides any.
+    3-D default: the paper's wave machine -- 0.8 x 0.3 m tank with 0.15 m of
     water (36 litres), 10,000 particles, T = 0.8 s, S = 0.03 m.
     """
     _dim(dim)
@@ -375,8 +395,8 @@ def wave_machine(dim=2, dx=None, depth=None, length=None, paddle="piston", perio
     kd = 2 * math.pi / lam * d
     return Scene(f"wave_machine_{paddle}", dim, dx, lo, _box(dim, L_box, W, Ht),
                  (FluidBlock((0.0,) * dim, _box(dim, L, W, d)),), tuple(planes), phys,
-                 scheme_from(scheme, alpha=0.02, delta=0.1), absorber=ab, depth=d,
-                 v_ref=math.sqrt(phys.g * d), probes=probes,
+                 _wave_machine_scheme(scheme, wm.name),
+                 absorber=ab, depth=d, v_ref=math.sqrt(phys.g * d), probes=probes,
                  meta=dict(depth=d, length=L, paddle=paddle, period=T, stroke=S, width=W,
                            wavelength=lam, kd=kd, absorber_length=La, motion=motion,
                            biesel_height=(wave["height"] if "height" in wave
