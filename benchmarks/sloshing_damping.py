@@ -57,7 +57,10 @@ def runs():
             ("fast: a = 0.025 d", {}, {"amplitude": 0.0075}),
             ("fast: cfl = 0.4", {"cfl": 0.4}, {}),
             ("fast: support = 3.5 dx", {"support": 3.5}, {}),
-            ("fast: d/20", {}, {"dx": 0.015})]
+            ("fast: d/20", {}, {"dx": 0.015}),
+            ("fast: d/20, alpha 0, delta 0.02, no floor", {"alpha": 0.0, "delta": 0.02},
+             {"dx": 0.015, "wall_alpha_min": 0.0}),
+            ("fast: d/30", {}, {"dx": 0.01})]
     for mode in (2, 3):
         for name, sch, extra in ctl2:
             kw = {"dx": 0.03}
