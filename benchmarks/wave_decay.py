@@ -65,6 +65,8 @@ def runs(quick):
         for name, sch, extra in (
                 ("the fast preset's alpha 0.005 and delta 0.05", dict(accurate, alpha=0.005, delta=0.05), {}),
                 ("Riemann dissipation", dict(accurate, dissipation="riemann"), {}),
+                ("Riemann dissipation, alpha 0.005 (walls), delta 0.05",
+                 dict(accurate, dissipation="riemann", alpha=0.005, delta=0.05), {}),
                 ("H=0.03 d", accurate, {"height_over_depth": 0.03})):
             out.append((f"accurate control: {name}", "piston", 1.0, d / 30, sch, extra))
         # controlled runs around the fast preset at kd 0.8 (T = 1.5 s), piston: one change each
