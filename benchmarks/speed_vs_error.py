@@ -19,6 +19,10 @@ for no reference). ``--only`` runs the settings whose label contains one of the 
 and merges them into the existing CSV (their rows replaced, the others kept, each row tagged
 with the date it was run: costs are comparable only between rows run together);
 ``--replot`` redraws the plot and the table from the CSV without running anything.
+
+The piston case's sweep runs on the wave machine scene's defaults, whose Courant number is 0.8
+for a piston since session 22 (``scenes.WAVE_MACHINE_CFL``); the piston rows of runs before
+that (a4624bc and earlier) were at 0.4.
 """
 import argparse
 import csv
@@ -68,7 +72,7 @@ def configs(quick):
                         {"dx": dx_levels[case][0],
                          "scheme": dict(FAST_SCHEME, dissipation="riemann")}))
             out.append((case, "old fast preset", {"dx": dx_levels[case][0],
-                                                  "scheme": {"c0_factor": 5.0, "alpha": 0.05}}))
+                                                  "scheme": {"c0_factor": 5.0, "cfl": 0.4, "alpha": 0.05}}))
             if case in ("piston", "flap"):     # an absorbing zone instead of a long tank
                 out.append((case, "no absorber", {"dx": b, "absorber": False}))
                 out.append((case, "no absorber, long tank", {"dx": b, "absorber": False,

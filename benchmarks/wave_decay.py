@@ -40,7 +40,7 @@ def runs(quick):
         # the limited Riemann dissipation in place of the pairs' artificial viscosity (the
         # walls keep alpha), the fast preset otherwise
         riemann = dict(new_fast, dissipation="riemann")
-        out += [("fast preset, Riemann dissipation", paddle, T, d / 10, riemann, {})
+        out += [("Riemann dissipation at d/10", paddle, T, d / 10, riemann, {})
                 for T in (1.0, 1.5) for paddle in ("piston", "flap")]
         out += [("fast preset", "piston", 1.5, d / 10, new_fast, {}),
                 ("fast preset", "flap", 1.5, d / 10, new_fast, {}),
@@ -63,9 +63,9 @@ def runs(quick):
                  dict(accurate, wall_pressure_gradient="renormalised"), {})]
         # controlled runs around the accurate preset (d/30, piston, kd 1.37): one change each
         for name, sch, extra in (
-                ("the fast preset's alpha 0.005 and delta 0.05", dict(accurate, alpha=0.005, delta=0.05), {}),
+                ("alpha 0.005, delta 0.05", dict(accurate, alpha=0.005, delta=0.05), {}),
                 ("Riemann dissipation", dict(accurate, dissipation="riemann"), {}),
-                ("Riemann dissipation, alpha 0.005 (walls), delta 0.05",
+                ("Riemann, alpha 0.005 (walls), delta 0.05",
                  dict(accurate, dissipation="riemann", alpha=0.005, delta=0.05), {}),
                 ("H=0.03 d", accurate, {"height_over_depth": 0.03})):
             out.append((f"accurate control: {name}", "piston", 1.0, d / 30, sch, extra))
@@ -77,11 +77,14 @@ def runs(quick):
                 ("cfl=0.4", dict(new_fast, cfl=0.4), {}, d / 10),
                 ("c0=10 sqrt(gd)", dict(new_fast, c0_factor=10.0), {}, d / 10),
                 ("no wall viscosity floor", new_fast, {"wall_alpha_min": 0.0}, d / 10),
-                ("d/20", new_fast, {}, d / 20),
-                ("second-order generation", new_fast, {"motion": "second_order"}, d / 10),
-                ("second order, H=0.03 d", new_fast,
-                 {"motion": "second_order", "height_over_depth": 0.03}, d / 10)):
+                ("d/20", new_fast, {}, d / 20)):
             out.append((f"kd 0.8 control: {name}", "piston", 1.5, dxr, sch, extra))
+        # second-order generation (named apart from the controls above, whose command
+        # reproduces wave_decay_kd08_accurate.md)
+        out += [("kd 0.8, second-order generation", "piston", 1.5, d / 10, new_fast,
+                 {"motion": "second_order"}),
+                ("kd 0.8, second order, H=0.03 d", "piston", 1.5, d / 10, new_fast,
+                 {"motion": "second_order", "height_over_depth": 0.03})]
         # the same two at kd 1.37, where the target is met with first-order generation
         out += [("kd 1.37 control: second-order generation", "piston", 1.0, d / 10, new_fast,
                  {"motion": "second_order"}),

@@ -6,9 +6,12 @@ energy balance -- and on what it is for: regular waves that lose less height per
 
 "FAST_RIEMANN" is the environments' fast preset (d/10, c0 = 7 sqrt(g d), cfl 0.8, delta 0.05;
 the walls keep its alpha 0.005) with the option; "RIEMANN" the scenes' own settings with it.
-At c0 = 5 sqrt(g d) and delta 0.1 the option left a still tank's settling currents at three
-times the acceptance bound (docs/results.md, "A first low-dissipation option"); at the fast
-preset's c0 = 7 and delta 0.05 it settles without a floor (below)."""
+At the scenes' own settings (the still_tank hard case: d/30, c0 = 10 sqrt(g d), delta 0.1) the
+option left a still tank's settling currents at three times the acceptance bound
+(docs/results.md, "A first low-dissipation option"; still so with delta 0.05 and c0 = 10:
+0.019 m/s against 0.017); at the fast preset (c0 = 7, delta 0.05, on today's walls and
+hydrostatic correction) both still-tank cases settle without a floor (below, and
+tests/test_stability.py). Which of those changes made the difference is not isolated."""
 import math
 
 import numpy as np

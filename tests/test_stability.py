@@ -9,9 +9,9 @@ from sph_gym.presets import PRESETS
 
 # the limited Riemann dissipation (WCSPH(dissipation="riemann")) on every hard case but the
 # still tanks at the scenes' settings: there its quadratic damping left the settling currents
-# at 0.055 m/s (c0 = 5 sqrt(g d), delta 0.1), three times the 1 % sqrt(g d) bound
-# (docs/results.md, "Why waves decay at the fast preset"); at the fast preset (FAST_RIEMANN
-# below) the still tank settles (0.005 m/s)
+# of the d/30 still tank (c0 = 10 sqrt(g d), delta 0.1) at 0.055 m/s, three times the 1 %
+# sqrt(g d) bound (docs/results.md, "Why waves decay at the fast preset"); at the fast preset
+# (FAST_RIEMANN below) both still tanks settle (0.005 / 0.013 m/s)
 RIEMANN = {"dissipation": "riemann"}
 # the environments' fast preset on the cases at their resolution (d/10-d/12, walls driven hard,
 # a still tank): its low dissipation must not cost stability
