@@ -24,7 +24,11 @@ for 1.29x the solver steps. The linear absorber's WaveAbsorb-v0 return moved tow
 (-19.8 -> -12.0 %), its WaveAbsorb-v1 return did not (-7.9 -> -8.9 %; v1's reward leaves out
 the mean level, where most of v0's sensitivity was) (docs/results.md, "The absorber's d/10 gap
 split, and the sound speed").
-``accurate``: for validation runs (d/30, c0 = 10 sqrt(g d); about 30x the cost).
+``accurate``: for validation runs (d/30, c0 = 10 sqrt(g d); about 30x the cost). Its regular
+waves (kd 1.37) lose 1.93 % of their height per wavelength; the fast preset's alpha 0.005 and
+delta 0.05 at d/30 would take that to 1.23 %, but then a 3-D dam break and a dam break into
+the far wall compress beyond their hard-case bounds, so it keeps alpha 0.02 and delta 0.1
+(docs/results.md, "The accurate preset's decay, split").
 
 Each preset is the particle spacing over the depth and the scheme's settings (a dict for
 ``solver.schemes.scheme_from``)."""
