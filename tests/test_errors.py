@@ -40,6 +40,7 @@ from solver.motion import Commanded
     (validation.wave_packet, {"sigma": 0.1}, "sigma"),
     (validation.wave_packet, {"x0": 1.0}, "x0"),
     (validation.wave_packet, {"duration": 0.5}, "duration"),
+    (validation.wave_decay, {"motion": "jonswap"}, "motion"),
 ])
 def test_bad_parameters(builder, kw, name):
     with pytest.raises(ValueError, match=name):
