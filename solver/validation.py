@@ -219,6 +219,29 @@ def hydrostatic(depth=0.3, length=0.6, dx=None, dim=2, physics=None, scheme=None
     return {"error": abs(p_floor / ref - 1), "value": p_floor, "reference": ref, **_cost(sim, t0, n0)}
 
 
+def moving_wall(speed=0.1, ramp=0.05, depth=0.2, length=1.0, duration=0.5, dim=2,
+                physics=None, scheme=None):
+    """A wall pushing still water at ``speed`` (m/s, ramped over ``ramp`` s) for ``duration``
+    s (``scenes.moving_wall``): does the fluid in front of it move with it, and does the
+    wall's work become the fluid's energy (docs/physics.md, "Walls")? Returns
+    ``speed_ratio`` (the mean x-velocity of the particles within 3 dx of the wall over
+    ``speed``), ``energy_ratio`` (the change of the fluid's mechanical energy over the wall's
+    work), ``behind_wall`` (particles at or behind the wall's face: 0 when the walls hold)
+    and the cost."""
+    check_range("duration", duration, ramp, None, lo_open=True)
+    sim = Simulation(scenes.moving_wall(dim=dim, speed=speed, ramp=ramp, depth=depth,
+                                        length=length, physics=physics, scheme=scheme))
+    t0, n0 = time.perf_counter(), sim.n_steps
+    E0 = sim.energy()["total"]
+    sim.advance(duration)
+    st = sim.state
+    xw = sim.planes[sim.plane_index("piston")].point[0]
+    near = st.x[:, 0] < xw + 3 * sim.scene.dx
+    return {"speed_ratio": float(st.v[near, 0].mean() / speed),
+            "energy_ratio": float((sim.energy()["total"] - E0) / sim.wall_work),
+            "behind_wall": int(np.count_nonzero(st.x[:, 0] <= xw)), **_cost(sim, t0, n0)}
+
+
 def wave_decay(paddle="piston", period=1.0, depth=0.3, dx=None, physics=None, scheme=None,
                height_over_depth=0.1, n_wavelengths=8.0, x0_depths=3.0, probe_half_width=None,
                motion="sine"):

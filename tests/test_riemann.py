@@ -93,15 +93,7 @@ def test_moving_wall_carries_fluid_and_balances_energy(scheme):
     measured), and the wall's work becomes the fluid's energy (0.97-1.02 of it: 1.002 /
     0.991): the limiter's dissipation acts between the particles, the walls' terms are the
     default scheme's."""
-    U = 0.1
-    sim = Simulation(scenes.moving_wall(dim=2, speed=U, ramp=0.05, depth=0.2, length=1.0,
-                                        scheme=scheme))
-    E0 = sim.energy()["total"]
-    sim.advance(0.5)
-    st = sim.state
-    xw = sim.planes[sim.plane_index("piston")].point[0]
-    near = st.x[:, 0] < xw + 3 * sim.scene.dx
-    assert st.v[near, 0].mean() == pytest.approx(U, rel=0.03)
-    dE = sim.energy()["total"] - E0
-    assert 0.97 * sim.wall_work <= dE <= 1.02 * sim.wall_work
-    assert (st.x[:, 0] > xw).all()
+    r = validation.moving_wall(speed=0.1, scheme=scheme)
+    assert r["speed_ratio"] == pytest.approx(1.0, rel=0.03)
+    assert 0.97 <= r["energy_ratio"] <= 1.02
+    assert r["behind_wall"] == 0

@@ -2,7 +2,7 @@
 import numpy as np
 import pytest
 
-from solver import Simulation, scenes
+from solver import validation
 from solver.kernels import WENDLAND, kernel_constants, kernel_f
 from solver.walls import LAM, N_TABLE, wall_tables
 
@@ -26,15 +26,8 @@ def test_wall_table_complements_lattice():
 
 
 def test_wall_carries_fluid_and_balances_energy():
-    U = 0.1
-    sim = Simulation(scenes.moving_wall(dim=2, speed=U, ramp=0.05, depth=0.2, length=1.0))
-    E0 = sim.energy()["total"]
-    sim.advance(0.5)
-    st = sim.state
-    xw = sim.planes[sim.plane_index("piston")].point[0]
-    near = st.x[:, 0] < xw + 3 * sim.scene.dx
-    assert st.v[near, 0].mean() == pytest.approx(U, rel=0.05)
-    dE = sim.energy()["total"] - E0
+    r = validation.moving_wall(speed=0.1)
+    assert r["speed_ratio"] == pytest.approx(1.0, rel=0.05)
     # the wall's work becomes kinetic + potential energy, less a little dissipation
-    assert 0.9 * sim.wall_work <= dE <= 1.05 * sim.wall_work
-    assert (st.x[:, 0] > xw).all()
+    assert 0.9 <= r["energy_ratio"] <= 1.05
+    assert r["behind_wall"] == 0
