@@ -5,7 +5,8 @@ causes (artificial viscosity, density diffusion, sound speed, resolution, amplit
 settling time); and controlled runs on modes 2-3 around the fast preset (``fast: ...``).
 The fast preset with the limited Riemann dissipation instead of the pairs' artificial
 viscosity is a row set of its own ("fast preset, Riemann dissipation"), and so is the fast
-preset with particle shifting ("fast preset, shifting 0.1"; shifting 0.05-1: "shift scan").
+preset with particle shifting ("fast preset, shifting 0.1"; shifting 0.05-1: "shift scan";
+with the walls' bands unshifted: "walls unshifted").
 
     python benchmarks/sloshing_damping.py [--out benchmarks/results]
 
@@ -48,6 +49,12 @@ def runs():
         for mode in (1, 2, 3):
             out.append((f"shift scan: fast preset, shifting {sh:g}", mode,
                         dict(PRESETS["fast"]["scheme"], shifting=sh), {"dx": 0.03}))
+    # and with no shift within H of a wall (WCSPH.shifting_walls="none")
+    for sh, dx in ((0.5, 0.03), (1.0, 0.03), (1.0, 0.015)):
+        for mode in (1, 2, 3):
+            out.append((f"walls unshifted: s {sh:g}, d/{0.3 / dx:.0f}", mode,
+                        dict(PRESETS["fast"]["scheme"], shifting=sh, shifting_walls="none"),
+                        {"dx": dx}))
     ctl = [("old fast preset, 16 periods", {}, {}),
            ("settled 3 s", {}, {"settle": 3.0}),
            ("a = 6 mm", {}, {"amplitude": 0.006}),

@@ -16,7 +16,10 @@ generation at H 0.1 d and 0.03 d) and at kd 1.37 (``kd 1.37 control: ...``: seco
 generation, H 0.03 d) and around the accurate preset (``accurate control: ...``: the fast
 preset's alpha and delta, the Riemann dissipation, H 0.03 d, shifting 0.1); particle shifting on the fast
 preset (``shifting 0.1 at d/10``, with the Riemann dissipation ``Riemann dissipation with shifting
-(d/10)``, ``shift scan: ...``, and at d/20 against ``no shifting at d/20``). Prints one line per run and writes wave_decay.{csv,md}.
+(d/10)``, ``shift scan: ...``, and at d/20 against ``no shifting at d/20``; with the walls'
+bands unshifted, ``walls unshifted: ...``, and at the accurate preset ``d/30 accurate, s 1,
+walls unshifted``). Prints one line per run and writes
+wave_decay.{csv,md}.
 """
 import argparse
 import csv
@@ -54,6 +57,14 @@ def runs(quick):
                  dict(new_fast, shifting=sh), {}) for sh in (0.05, 0.2, 0.5, 1.0)]
         out += [("shifting 0.1 at d/20", "piston", 1.0, d / 20, dict(new_fast, shifting=0.1),
                  {}), ("no shifting at d/20", "piston", 1.0, d / 20, new_fast, {})]
+        # shifting with no shift within H of a wall (WCSPH.shifting_walls="none")
+        out += [(f"walls unshifted: s {sh:g}", paddle, T, d / 10,
+                 dict(new_fast, shifting=sh, shifting_walls="none"), {})
+                for sh in (0.5, 1.0) for T in (1.0, 1.5) for paddle in ("piston", "flap")]
+        out += [("walls unshifted: s 1 at d/20", "piston", 1.0, d / 20,
+                 dict(new_fast, shifting=1.0, shifting_walls="none"), {})]
+        out += [("d/30 accurate, s 1, walls unshifted", "piston", 1.0, d / 30,
+                 dict(accurate, shifting=1.0, shifting_walls="none"), {})]
         out += [("fast preset", "piston", 1.5, d / 10, new_fast, {}),
                 ("fast preset", "flap", 1.5, d / 10, new_fast, {}),
                 ("old fast preset", "piston", 1.5, d / 10, FAST, {}),

@@ -100,6 +100,23 @@ def test_no_shift_across_a_wall_and_some_along_an_angled_corner():
     assert np.abs(S[near[:, last]] @ np.asarray(planes[last].normal[:2])).max() <= 1e-12 * mag
 
 
+def test_walls_unshifted_leave_the_walls_band_alone():
+    """``shifting_walls="none"``: no particle within H of a plane shifts at all (the flap tilted
+    as above), while particles away from the walls and the surface do."""
+    sch = dict(FAST_SHIFT, shifting=1.0, shifting_walls="none")
+    sim = Simulation(scenes.wave_machine(dim=2, dx=0.03, length=2.0, paddle="flap", stroke=0.3,
+                                         period=1.5, scheme=sch))
+    sim.advance(1.2)
+    planes = sim.planes
+    x = sim.particles.x
+    S = sim.scheme.shift[:, :2]
+    near = np.array([any(np.dot(x[i] - pl.point[:2], pl.normal[:2]) < sim.H for pl in planes)
+                     for i in range(sim.n)])
+    assert near.sum() > 50 and (~near).sum() > 50
+    assert np.abs(S[near]).max() == 0.0
+    assert np.count_nonzero(np.abs(S[~near]).max(axis=1)) > 0.3 * (~near).sum()
+
+
 @pytest.mark.parametrize("scheme", [FAST_SHIFT, SHIFT], ids=["fast", "scene"])
 def test_standing_wave_period_coarse(scheme):
     """Mode 1 of a settled tank at d/10 within 3 % of the dispersion relation (+2.1 / +1.2 %
@@ -168,7 +185,10 @@ def test_snapshot_restore_continues_exactly(scheme):
 @pytest.mark.parametrize("settings,match", [({"shifting": -0.1}, "shifting"),
                                             ({"shifting": 11.0}, "shifting"),
                                             ({"shifting": 0.1, "density": "summation"},
-                                             "shifting")])
+                                             "shifting"),
+                                            ({"shifting": 0.1, "shifting_walls": "free"},
+                                             "shifting_walls"),
+                                            ({"shifting_walls": "none"}, "shifting_walls")])
 def test_bad_shifting_names_the_parameter(settings, match):
     with pytest.raises(ValueError, match=match):
         scheme_from(settings)

@@ -78,10 +78,11 @@ Fluid = namedtuple("Fluid", "x v rho p a drho inv_rho hyd pr2 wall_power grad gm
 # the scheme's constants as the passes read them (SI units)
 Params = namedtuple("Params", "h mass rho0 g c0 gamma eos alpha nu delta wall_alpha p_min "
                               "c_R s_min lam_smin riemann_eta riemann_floor renormalised wall_pgrad "
-                              "shift_k shift_cap")
+                              "shift_k shift_cap shift_slide")
 DISSIPATIONS = ("artificial", "riemann")
 DIFFUSION_CORRECTIONS = ("hydrostatic", "renormalised")
 WALL_PRESSURE_GRADIENTS = ("hydrostatic", "renormalised")   # WCSPH.wall_pressure_gradient
+SHIFTING_WALLS = ("slide", "none")                           # WCSPH.shifting_walls
 # a particle's renormalisation matrix M (the identity in a full support) is trusted when it is
 # not nearly flat, det M > RENORM_ISOTROPY (tr M / dim)^dim, and not nearly empty, tr M / dim >
 # RENORM_FILL; otherwise (spray, a string of particles) the hydrostatic gradient stands in.
@@ -179,6 +180,12 @@ class WCSPH(SchemeSettings):
         at 0.012 sqrt(g d) against 0.0026 without it (docs/results.md, "Particle
         shifting"). Costs one kernel evaluation, four sums and a flag a pair in the force
         pass, and one more parallel pass.
+    shifting_walls : str
+        What particle shifting does within H of a plane: ``"slide"`` (default) removes the
+        component along the plane's normal, so the particles shift along the wall;
+        ``"none"`` does not shift them at all. Sliding relieves a flap's hinge and damps
+        sloshing mode 3 less, but damps modes 1-2 and the waves more (docs/results.md,
+        "Particle shifting"). Needs ``shifting`` > 0.
     """
     c0: float = None
     c0_factor: float = 10.0
@@ -193,6 +200,7 @@ class WCSPH(SchemeSettings):
     diffusion_correction: str = "hydrostatic"
     wall_pressure_gradient: str = "hydrostatic"
     shifting: float = 0.0
+    shifting_walls: str = "slide"
 
     name = "wcsph"
 
@@ -222,6 +230,10 @@ class WCSPH(SchemeSettings):
             raise ValueError(f"shifting={self.shifting} needs density='continuity' (summation "
                              "recomputes the density from the positions the shift moves; only "
                              "continuity density is tested with it)")
+        check_choice("shifting_walls", self.shifting_walls, SHIFTING_WALLS)
+        if self.shifting_walls != "slide" and self.shifting == 0:
+            raise ValueError(f"shifting_walls={self.shifting_walls!r} needs shifting > 0 "
+                             "(got shifting=0: no particle shifts)")
         if self.dissipation != "riemann" and self.riemann_floor > 0:
             raise ValueError(f"riemann_floor={self.riemann_floor} needs dissipation='riemann' "
                              f"(got {self.dissipation!r}, whose pairs use alpha)")
@@ -295,7 +307,7 @@ class WCSPHStep(TimeStep):
                              sim.s_min, table_lookup(sim.walls.tabs, LAM, sim.s_min, sim.H),
                              settings.riemann_eta if settings.dissipation == "riemann" else 0.0,
                              settings.riemann_floor * self.c0, renorm, wall_pgrad,
-                             shift_k, SHIFT_CAP * sc.h)
+                             shift_k, SHIFT_CAP * sc.h, settings.shifting_walls == "slide")
         self.speed_limit = self.c0
         self.speed_limit_reason = (f"exceeds the sound speed c0={self.c0:.3g} m/s (the weakly "
                                    f"compressible model broke down)")
@@ -869,7 +881,8 @@ def force_pass(fl, nb, kern, walls, prm, dim):
     if shifting:
         w0 = kernel_w(kind, 0.0, H, kc)
         for i in prange(x.shape[0]):
-            finish_shift_one(shift, surf, walls, H, m * inv_rho[i] * w0, x[i], dim, i)
+            finish_shift_one(shift, surf, walls, H, m * inv_rho[i] * w0, x[i], dim, i,
+                             prm.shift_slide)
     if renorm:
         eos, rho0, gamma = prm.eos, prm.rho0, prm.gamma
         for i in prange(x.shape[0]):
@@ -894,13 +907,13 @@ def force_pass(fl, nb, kern, walls, prm, dim):
 
 
 @njit(cache=True, inline="always")
-def finish_shift_one(shift, surf, walls, H, self_w, xi, dim, i):
+def finish_shift_one(shift, surf, walls, H, self_w, xi, dim, i, slide):
     """Turn particle i's pair sums (``force_pass``) into the shift's direction sum
     (``WCSPH.shifting``; the drift multiplies it by -shifting v_ref dt H^2 / h): the walls'
     missing volume (Gam) completes the completeness; within H of a plane the component along
-    its normal goes (plane by plane); at the free surface (completeness < SHIFT_SURFACE) and
-    within H of a surface particle of the last pass, all of it. Leaves the completeness in
-    ``surf`` for the next pass."""
+    its normal goes (plane by plane; all of it where not ``slide``); at the free surface
+    (completeness < SHIFT_SURFACE) and within H of a surface particle of the last pass, all
+    of it. Leaves the completeness in ``surf`` for the next pass."""
     planes = walls.planes
     tabs = walls.tabs
     c = shift[i, dim] + self_w
@@ -912,6 +925,11 @@ def finish_shift_one(shift, surf, walls, H, self_w, xi, dim, i):
         if not (s < H):
             continue
         c += table_lookup(tabs, GAM, s, H)
+        if not slide:
+            s0 = 0.0
+            s1 = 0.0
+            s2 = 0.0
+            continue
         # the wall's own pressure keeps a particle at its distance (completing the sum with
         # the mirror half-space's -Lam(s) n instead leaves a settled lattice 0.035 / dx off
         # balance at s = dx/2 -- the sum is discrete, Lam an integral -- and a still tank
