@@ -2,7 +2,8 @@
 environment's default configuration, with WaveMachine-v0's wave-height error against Biesel
 (the Biesel sine's measured height at the probe) beside it.
 
-    python benchmarks/env_speed.py [--steps N] [--threads 1 2] [--repeats 3] [--out benchmarks/results]
+    python benchmarks/env_speed.py [--steps N] [--threads 1 2] [--repeats 3] [--preset fast]
+                                   [--out benchmarks/results]
 
 Each configuration runs ``--repeats`` times in fresh processes and the fastest is kept (a
 shared two-core machine is noisy; the table gives the slowest beside it).
@@ -26,7 +27,7 @@ from agents.baselines import BieselSine, LinearAbsorber, rollout
 from solver import theory
 out = {{}}
 t0 = time.perf_counter()
-env = gym.make({env_id!r})
+env = gym.make({env_id!r}, preset={preset!r})
 env.reset(seed=0)
 env.step(np.zeros(1, np.float32))
 out['make_s'] = time.perf_counter() - t0
@@ -60,14 +61,21 @@ def main(argv=None):
     p.add_argument("--steps", type=int, default=400)
     p.add_argument("--threads", type=int, nargs="+", default=[1, 2])
     p.add_argument("--repeats", type=int, default=3)
+    p.add_argument("--preset", default="fast", help="the environments' solver preset "
+                   "(sph_gym.presets.PRESETS; default fast); not fast: writes env_speed_PRESET.*")
     p.add_argument("--out", default=os.path.join(HERE, "results"))
     a = p.parse_args(argv)
+    from sph_gym.presets import PRESETS
+    if a.preset not in PRESETS:
+        raise SystemExit(f"--preset must be one of {sorted(PRESETS)}, got {a.preset!r}")
+    stem = "env_speed" if a.preset == "fast" else f"env_speed_{a.preset}"
     os.makedirs(a.out, exist_ok=True)
     rows = []
     for env_id, options in (("sph_gym/WaveMachine-v0", {"height": 0.025, "period": 1.0}),
                             ("sph_gym/WaveAbsorb-v0", {"mode": 1, "amplitude": 0.015})):
         for th in a.threads:
-            code = CODE.format(threads=th, env_id=env_id, steps=a.steps, options=repr(options))
+            code = CODE.format(threads=th, env_id=env_id, steps=a.steps, options=repr(options),
+                               preset=a.preset)
             runs = []
             for _ in range(a.repeats):
                 r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
@@ -80,7 +88,8 @@ def main(argv=None):
                    "slowest_steps_per_s": min(q["steps_per_s"] for q in runs)}
             rows.append(row)
             print(json.dumps(row), flush=True)
-    md = [f"Command: `python benchmarks/env_speed.py --steps {a.steps} --repeats {a.repeats}` on "
+    pre = "" if a.preset == "fast" else f" --preset {a.preset}"
+    md = [f"Command: `python benchmarks/env_speed.py --steps {a.steps} --repeats {a.repeats}{pre}` on "
           f"{os.cpu_count()} cores; best of {a.repeats} runs (slowest in brackets).\n",
           "| env | threads | particles | dx (m) | env steps/s | simulated s per wall s | solver sub-steps per step | wave height vs Biesel |",
           "|---|---|---|---|---|---|---|---|"]
@@ -88,9 +97,9 @@ def main(argv=None):
         he = f"{100 * r['height_error']:+.1f} % ({1000 * r['wave_height']:.1f} vs {1000 * r['biesel_height']:.1f} mm)" if "height_error" in r else "n/a"
         md.append(f"| {r['env']} | {r['threads']} | {r['particles']} | {r['dx']:.3f} | "
                   f"{r['steps_per_s']:.0f} ({r['slowest_steps_per_s']:.0f}) | {r['sim_s_per_wall_s']:.2f} | {r['substeps_per_step']:.1f} | {he} |")
-    with open(os.path.join(a.out, "env_speed.md"), "w") as f:
+    with open(os.path.join(a.out, f"{stem}.md"), "w") as f:
         f.write("\n".join(md) + "\n")
-    with open(os.path.join(a.out, "env_speed.json"), "w") as f:
+    with open(os.path.join(a.out, f"{stem}.json"), "w") as f:
         json.dump(rows, f, indent=2)
     print("\n".join(md))
 

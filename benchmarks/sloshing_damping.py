@@ -55,6 +55,10 @@ def runs():
             out.append((f"walls unshifted: s {sh:g}, d/{0.3 / dx:.0f}", mode,
                         dict(PRESETS["fast"]["scheme"], shifting=sh, shifting_walls="none"),
                         {"dx": dx}))
+    for mode in (1, 2, 3):
+        out.append(("d/30 accurate, s 1, no wall shift", mode,
+                    dict(PRESETS["accurate"]["scheme"], shifting=1.0, shifting_walls="none"),
+                    {"dx": 0.3 * PRESETS["accurate"]["dx_over_depth"]}))
     ctl = [("old fast preset, 16 periods", {}, {}),
            ("settled 3 s", {}, {"settle": 3.0}),
            ("a = 6 mm", {}, {"amplitude": 0.006}),

@@ -3,7 +3,8 @@ base configuration: resolution (3 levels of dx), sound speed (c0 / v_ref = 5, 10
 (Wendland vs the paper's Mueller set), equation of state (Tait vs the paper's linear form),
 density diffusion (delta-SPH on/off), laminar viscosity (off; water's 1e-6 m^2/s), the absorbing zone (on; off; off with a tank long
 enough that the reflection misses the measurement), 2-D vs 3-D where it applies, the fast
-preset with and without the walls' renormalised horizontal pressure gradient, and the
+preset with and without the walls' renormalised horizontal pressure gradient, the "waves"
+preset (the fast one with particle shifting), and the
 IISPH scheme (the large step) at the base and the coarse spacing.
 
     python benchmarks/speed_vs_error.py [--quick] [--only SETTING ...] [--reference CSV]
@@ -75,6 +76,9 @@ def configs(quick):
             out.append((case, "fast preset, shifting 0.1",
                         {"dx": dx_levels[case][0],
                          "scheme": dict(FAST_SCHEME, shifting=0.1)}))
+            # the "waves" preset: shifting 1, the walls' bands unshifted
+            out.append((case, "waves preset", {"dx": dx_levels[case][0],
+                                               "scheme": dict(PRESETS["waves"]["scheme"])}))
             out.append((case, "old fast preset", {"dx": dx_levels[case][0],
                                                   "scheme": {"c0_factor": 5.0, "cfl": 0.4, "alpha": 0.05}}))
             if case in ("piston", "flap"):     # an absorbing zone instead of a long tank

@@ -135,15 +135,28 @@ def test_biesel_height_at_d10(paddle, period):
     assert r["value"] == pytest.approx(r["reference"], rel=0.06), r["value"] / r["reference"] - 1
 
 
-def test_waves_lose_less_height_than_without_shifting():
-    """What the option is for: regular waves (piston, kd 1.37, H 0.1 d) down the long flume
-    (``validation.wave_decay``, probes every half wavelength over 8 wavelengths) lose 1.24 %
-    of their height per wavelength at the fast preset with shifting 0.1, 1.74 % without:
-    below 1.5 %, within 6 % of Biesel three depths out (-1.9 %). (The flap, 1.24 against
-    1.61 %, and kd 0.8 run in benchmarks/wave_decay.py, "shifting 0.1 at d/10".)"""
-    r = validation.wave_decay(paddle="piston", period=1.0, depth=0.3, dx=0.03, scheme=FAST_SHIFT)
-    assert 0.0 < r["decay_per_wavelength"] < 0.015, r["decay_per_wavelength"]
+def test_waves_preset_keeps_the_height_down_a_long_flume():
+    """What the option is for, at the "waves" preset (the fast preset with shifting 1, the
+    walls' bands unshifted): regular waves (piston, kd 1.37, H 0.1 d) down the long flume
+    (``validation.wave_decay``, probes every half wavelength over 8 wavelengths) lose 0.65 %
+    of their height per wavelength, 1.74 % at the fast preset: below 1 %, within 6 % of Biesel
+    three depths out (-4.5 %). (Shifting 0.1 along the walls: 1.24 %; the flap and kd 0.8 in
+    benchmarks/wave_decay.py, "walls unshifted" and "shifting 0.1 at d/10".)"""
+    r = validation.wave_decay(paddle="piston", period=1.0, depth=0.3, dx=0.03,
+                              scheme=PRESETS["waves"]["scheme"])
+    assert 0.0 < r["decay_per_wavelength"] < 0.010, r["decay_per_wavelength"]
     assert abs(r["first_vs_biesel"]) < 0.06, r["first_vs_biesel"]
+
+
+def test_waves_preset_still_tank():
+    """The "waves" preset's still d/10 tank: the largest speed below 1 % of sqrt(g d) (0.41 %
+    measured; twice the fast preset's), hydrostatic within 2 % at the floor, no particle caught
+    by the walls' safety net."""
+    d = 0.3
+    r = validation.still_tank(depth=d, length=0.6, dx=d / 10, scheme=PRESETS["waves"]["scheme"])
+    assert r["speed_ratio"] < 0.01, r["speed_ratio"]
+    assert r["p_floor"] == pytest.approx(RHO0 * G * d, rel=0.02)
+    assert r["collisions"] == 0
 
 
 def test_dam_break_front_martin_moyce():

@@ -37,6 +37,8 @@ FAST_RIEMANN = dict(FAST, dissipation="riemann")
 # the fast preset's cases
 SHIFT = {"shifting": 0.1}
 FAST_SHIFT = dict(FAST, shifting=0.1)
+# the "waves" preset (shifting 1, the walls' bands unshifted): the flap hinge 9.6 % (bound 10.2)
+WAVES = PRESETS["waves"]["scheme"]
 CASES = ([(name, None) for name in sorted(validation.HARD_CASES)]
          + [(name, RIEMANN) for name in sorted(validation.HARD_CASES)
             if not name.startswith("still_tank")]
@@ -45,15 +47,16 @@ CASES = ([(name, None) for name in sorted(validation.HARD_CASES)]
          + [(name, FAST_PGRAD) for name in PGRAD_CASES]
          + [(name, FAST_RIEMANN) for name in FAST_CASES]
          + [(name, SHIFT) for name in sorted(validation.HARD_CASES)]
-         + [(name, FAST_SHIFT) for name in FAST_CASES])
+         + [(name, FAST_SHIFT) for name in FAST_CASES]
+         + [(name, WAVES) for name in FAST_CASES])
 
 
 def _label(scheme):
     return {None: "artificial", id(RIEMANN): "riemann", id(RIEMANN_FLOOR): "riemann-floor",
             id(FAST): "fast", id(FAST_RENORM): "fast-renormalised",
             id(FAST_PGRAD): "fast-wall-gradient", id(FAST_RIEMANN): "fast-riemann",
-            id(SHIFT): "shifting", id(FAST_SHIFT): "fast-shifting"}[None if scheme is None
-                                                                    else id(scheme)]
+            id(SHIFT): "shifting", id(FAST_SHIFT): "fast-shifting",
+            id(WAVES): "waves"}[None if scheme is None else id(scheme)]
 
 
 @pytest.mark.parametrize("name,scheme", CASES, ids=[f"{n}-{_label(s)}" for n, s in CASES])
