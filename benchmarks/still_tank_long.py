@@ -44,6 +44,9 @@ def cases():
         ("fast, restitution 0", 10, dict(fast, c_R=0.0)),
         ("fast, support 3.5 dx", 10, dict(fast, support=3.5)),
         ("fast, Riemann dissipation", 10, dict(fast, dissipation="riemann")),
+        # the "waves" preset (particle shifting) and it without the pairs' artificial viscosity
+        ("waves preset (d/10)", 10, PRESETS["waves"]["scheme"]),
+        ("waves preset, alpha 0", 10, dict(PRESETS["waves"]["scheme"], alpha=0.0)),
     ]
 
 

@@ -19,6 +19,7 @@ from sph_gym.presets import PRESETS
 RHO0, G = 1000.0, 9.81
 FAST_SHIFT = dict(PRESETS["fast"]["scheme"], shifting=0.1)
 SHIFT = {"shifting": 0.1}
+WAVES = PRESETS["waves"]["scheme"]      # shifting 1, the walls' bands unshifted
 
 
 def test_still_tank_stays_still_and_hydrostatic():
@@ -117,10 +118,10 @@ def test_walls_unshifted_leave_the_walls_band_alone():
     assert np.count_nonzero(np.abs(S[~near]).max(axis=1)) > 0.3 * (~near).sum()
 
 
-@pytest.mark.parametrize("scheme", [FAST_SHIFT, SHIFT], ids=["fast", "scene"])
+@pytest.mark.parametrize("scheme", [FAST_SHIFT, SHIFT, WAVES], ids=["fast", "scene", "waves"])
 def test_standing_wave_period_coarse(scheme):
-    """Mode 1 of a settled tank at d/10 within 3 % of the dispersion relation (+2.1 / +1.2 %
-    measured; the default scheme's test asks the same)."""
+    """Mode 1 of a settled tank at d/10 within 3 % of the dispersion relation (+2.1 / +1.2 /
+    2.2 % measured; the default scheme's test asks the same)."""
     r = validation.standing_wave(dx=0.05, dim=2, scheme=scheme)
     assert r["error"] < 0.03, r
 
@@ -139,21 +140,21 @@ def test_waves_preset_keeps_the_height_down_a_long_flume():
     """What the option is for, at the "waves" preset (the fast preset with shifting 1, the
     walls' bands unshifted): regular waves (piston, kd 1.37, H 0.1 d) down the long flume
     (``validation.wave_decay``, probes every half wavelength over 8 wavelengths) lose 0.65 %
-    of their height per wavelength, 1.74 % at the fast preset: below 1 %, within 6 % of Biesel
-    three depths out (-4.5 %). (Shifting 0.1 along the walls: 1.24 %; the flap and kd 0.8 in
-    benchmarks/wave_decay.py, "walls unshifted" and "shifting 0.1 at d/10".)"""
-    r = validation.wave_decay(paddle="piston", period=1.0, depth=0.3, dx=0.03,
-                              scheme=PRESETS["waves"]["scheme"])
+    of their height per wavelength (0.67 % at d/20), 1.74 % at the fast preset: below 1 %,
+    within 6 % of Biesel three depths out (-4.5 %). (Shifting 0.1 along the walls: 1.24 %; the
+    flap and kd 0.8 in benchmarks/wave_decay.py, "waves preset".)"""
+    r = validation.wave_decay(paddle="piston", period=1.0, depth=0.3, dx=0.03, scheme=WAVES)
     assert 0.0 < r["decay_per_wavelength"] < 0.010, r["decay_per_wavelength"]
     assert abs(r["first_vs_biesel"]) < 0.06, r["first_vs_biesel"]
 
 
 def test_waves_preset_still_tank():
-    """The "waves" preset's still d/10 tank: the largest speed below 1 % of sqrt(g d) (0.41 %
-    measured; twice the fast preset's), hydrostatic within 2 % at the floor, no particle caught
-    by the walls' safety net."""
+    """The "waves" preset's still d/10 tank: the largest speed from 1 to 4 s below 1 % of
+    sqrt(g d) (0.41 % measured; the fast preset 0.19 %; over 30 s the WaveAbsorb tank settles
+    to 0.6 mm/s rms, the fast preset's to 1.2, benchmarks/still_tank_long.py), hydrostatic
+    within 2 % at the floor, no particle caught by the walls' safety net."""
     d = 0.3
-    r = validation.still_tank(depth=d, length=0.6, dx=d / 10, scheme=PRESETS["waves"]["scheme"])
+    r = validation.still_tank(depth=d, length=0.6, dx=d / 10, scheme=WAVES)
     assert r["speed_ratio"] < 0.01, r["speed_ratio"]
     assert r["p_floor"] == pytest.approx(RHO0 * G * d, rel=0.02)
     assert r["collisions"] == 0
@@ -166,11 +167,12 @@ def test_dam_break_front_martin_moyce():
     assert r["error"] <= 0.10, r["error"]
 
 
-@pytest.mark.parametrize("scheme", [FAST_SHIFT, SHIFT], ids=["fast", "scene"])
+@pytest.mark.parametrize("scheme", [FAST_SHIFT, SHIFT, WAVES], ids=["fast", "scene", "waves"])
 def test_moving_wall_carries_fluid_and_balances_energy(scheme):
     """The fluid in front of a wall moving at U moves at U (within 3 %: +0.8 / -0.1 %
     measured), and the wall's work becomes the fluid's energy (0.97-1.02 of it: 1.004 /
-    0.992): the shift moves particles, not momentum across the wall."""
+    0.992; the "waves" preset +0.9 %, 1.005): the shift moves particles, not momentum across
+    the wall."""
     r = validation.moving_wall(speed=0.1, scheme=scheme)
     assert r["speed_ratio"] == pytest.approx(1.0, rel=0.03)
     assert 0.97 <= r["energy_ratio"] <= 1.02
