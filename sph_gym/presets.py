@@ -38,8 +38,11 @@ against 0.0019 / 0.0042), mode 3 a little more (0.0067 against 0.0061); a still 
 currents are twice the fast preset's (0.41 % of sqrt(g d), bound 1 %); every fast-preset hard
 case holds. It costs ~0.8x the fast preset's particle-steps per second and does not bring the
 WaveAbsorb-v0 returns nearer d/30's (the linear absorber's d/10 return -12.3 % from its d/30
-value, -12.0 % at the fast preset), so the environments keep ``fast`` by default
-(docs/results.md, "Shifting without the walls' bands").
+value, -12.0 % at the fast preset), so the environments keep ``fast`` by default. Its scheme
+at d/20 loses 0.67 % per wavelength (kd 1.37, piston): the gain holds at a finer resolution.
+Without the pairs' artificial viscosity (alpha 0) it looked better at d/10 (0.53 %) but lost
+1.05 % at d/20, so it keeps alpha 0.005 (docs/results.md, "Shifting without the walls'
+bands").
 
 Each preset is the particle spacing over the depth and the scheme's settings (a dict for
 ``solver.schemes.scheme_from``)."""
