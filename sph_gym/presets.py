@@ -35,10 +35,10 @@ a far-field gauge): regular waves lose 0.65 / 0.76 % of their height per wavelen
 (piston / flap; the fast preset 1.74 / 1.61 %) and 1.85 / 2.03 % at kd 0.8 (2.38 / 2.49 %), 3.6
 / 5.9 % over 8 wavelengths at kd 1.37; sloshing modes 1-2 damp less (zeta 0.0014 / 0.0032
 against 0.0019 / 0.0042), mode 3 a little more (0.0067 against 0.0061); a still tank's
-currents are twice the fast preset's (0.41 % of sqrt(g d), bound 1 %); every fast-preset hard
-case holds. It costs ~0.8x the fast preset's particle-steps per second and does not bring the
+currents over its first seconds are twice the fast preset's (0.41 % of sqrt(g d), bound 1 %),
+over 30 s they settle to half (0.6 against 1.2 mm/s rms); every fast-preset hard case holds. It costs ~0.83x the fast preset's particle-steps per second and does not bring the
 WaveAbsorb-v0 returns nearer d/30's (the linear absorber's d/10 return -12.3 % from its d/30
-value, -12.0 % at the fast preset), so the environments keep ``fast`` by default. Its scheme
+value, -12.0 % at the fast preset; the zero policy's +11.7 % against +3.4 %), so the environments keep ``fast`` by default. Its scheme
 at d/20 loses 0.67 % per wavelength (kd 1.37, piston): the gain holds at a finer resolution.
 Without the pairs' artificial viscosity (alpha 0) it looked better at d/10 (0.53 %) but lost
 1.05 % at d/20, so it keeps alpha 0.005 (docs/results.md, "Shifting without the walls'

@@ -183,9 +183,10 @@ class WCSPH(SchemeSettings):
     shifting_walls : str
         What particle shifting does within H of a plane: ``"slide"`` (default) removes the
         component along the plane's normal, so the particles shift along the wall;
-        ``"none"`` does not shift them at all. Sliding relieves a flap's hinge and damps
-        sloshing mode 3 less, but damps modes 1-2 and the waves more (docs/results.md,
-        "Particle shifting"). Needs ``shifting`` > 0.
+        ``"none"`` does not shift them at all. Sliding relieved a flap's hinge at shifting 0.1
+        (5.5 % compression against 10.1 % without shifting; "none" at shifting 1: 9.6 %)
+        and damps sloshing mode 3 less, but modes 1-2 and the waves more (docs/results.md,
+        "Shifting without the walls' bands"). Needs ``shifting`` > 0.
     """
     c0: float = None
     c0_factor: float = 10.0
