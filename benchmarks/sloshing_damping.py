@@ -6,7 +6,8 @@ settling time); and controlled runs on modes 2-3 around the fast preset (``fast:
 The fast preset with the limited Riemann dissipation instead of the pairs' artificial
 viscosity is a row set of its own ("fast preset, Riemann dissipation"), and so is the fast
 preset with particle shifting ("fast preset, shifting 0.1"; shifting 0.05-1: "shift scan";
-with the walls' bands unshifted: "walls unshifted"; the "waves" preset: "waves preset", with alpha 0: "waves preset, alpha 0").
+with the walls' bands unshifted: "walls unshifted"; the "waves" preset: "waves preset";
+shifting 1, the bands unshifted, alpha 0: "walls none, alpha 0").
 
     python benchmarks/sloshing_damping.py [--out benchmarks/results]
 
@@ -55,10 +56,11 @@ def runs():
             out.append((f"walls unshifted: s {sh:g}, d/{0.3 / dx:.0f}", mode,
                         dict(PRESETS["fast"]["scheme"], shifting=sh, shifting_walls="none"),
                         {"dx": dx}))
-    # the "waves" preset (shifting 1, the walls' bands unshifted: the "walls unshifted: s 1"
-    # rows) and it without the pairs' artificial viscosity, at d/10 and d/20
+    # the "waves" preset (shifting 1 tapered in the walls' bands) and shifting 1 with the bands
+    # unshifted and no pairs' artificial viscosity, at d/10 and d/20
     waves = PRESETS["waves"]["scheme"]
-    for name, sch in (("waves preset", waves), ("waves preset, alpha 0", dict(waves, alpha=0.0))):
+    for name, sch in (("waves preset", waves),
+                      ("walls none, alpha 0", dict(waves, alpha=0.0, shifting_walls="none"))):
         for dx in (0.03, 0.015):
             for mode in (1, 2, 3):
                 out.append((f"{name}{'' if dx == 0.03 else ', d/20'}", mode, sch, {"dx": dx}))

@@ -44,9 +44,12 @@ def cases():
         ("fast, restitution 0", 10, dict(fast, c_R=0.0)),
         ("fast, support 3.5 dx", 10, dict(fast, support=3.5)),
         ("fast, Riemann dissipation", 10, dict(fast, dissipation="riemann")),
-        # the "waves" preset (particle shifting) and it without the pairs' artificial viscosity
+        # the "waves" preset (particle shifting, tapered in the walls' bands), its first form
+        # (the bands unshifted) and that without the pairs' artificial viscosity
         ("waves preset (d/10)", 10, PRESETS["waves"]["scheme"]),
-        ("waves preset, alpha 0", 10, dict(PRESETS["waves"]["scheme"], alpha=0.0)),
+        ("walls none (d/10)", 10, dict(PRESETS["waves"]["scheme"], shifting_walls="none")),
+        ("walls none, alpha 0", 10, dict(PRESETS["waves"]["scheme"], shifting_walls="none",
+                                         alpha=0.0)),
     ]
 
 

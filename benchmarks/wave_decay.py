@@ -18,8 +18,8 @@ preset's alpha and delta, the Riemann dissipation, H 0.03 d, shifting 0.1); part
 preset (``shifting 0.1 at d/10``, with the Riemann dissipation ``Riemann dissipation with shifting
 (d/10)``, ``shift scan: ...``, and at d/20 against ``no shifting at d/20``; with the walls'
 bands unshifted, ``walls unshifted: ...``, and at the accurate preset ``d/30 accurate, s 1,
-walls unshifted``; the "waves" preset, ``waves preset``, and it with alpha 0, ``waves preset,
-alpha 0``). Prints one line per run and writes
+walls unshifted``; the "waves" preset, ``waves preset``, and shifting 1 with the walls' bands
+unshifted and alpha 0, ``walls none, alpha 0``). Prints one line per run and writes
 wave_decay.{csv,md}.
 """
 import argparse
@@ -64,11 +64,12 @@ def runs(quick):
                 for sh in (0.5, 1.0) for T in (1.0, 1.5) for paddle in ("piston", "flap")]
         out += [("walls unshifted: s 1 at d/20", "piston", 1.0, d / 20,
                  dict(new_fast, shifting=1.0, shifting_walls="none"), {})]
-        # the "waves" preset (the fast one with shifting 1, the walls' bands unshifted: the
-        # "walls unshifted: s 1" rows), and it without the pairs' artificial viscosity (a
-        # controlled run; its d/20 loss is twice its d/10 one)
+        # the "waves" preset (the fast one with shifting 1 tapered in the walls' bands), and
+        # shifting 1 with the bands unshifted and no pairs' artificial viscosity (a controlled
+        # run; its d/20 loss is twice its d/10 one)
         waves = PRESETS["waves"]["scheme"]
-        for name, sch in (("waves preset", waves), ("waves preset, alpha 0", dict(waves, alpha=0.0))):
+        for name, sch in (("waves preset", waves),
+                          ("walls none, alpha 0", dict(waves, alpha=0.0, shifting_walls="none"))):
             out += [(name, paddle, T, d / 10, sch, {}) for T in (1.0, 1.5)
                     for paddle in ("piston", "flap")]
             out += [(f"{name} at d/20", "piston", 1.0, d / 20, sch, {})]

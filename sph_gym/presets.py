@@ -29,20 +29,22 @@ waves (kd 1.37) lose 1.93 % of their height per wavelength; the fast preset's al
 delta 0.05 at d/30 would take that to 1.23 %, but then a 3-D dam break and a dam break into
 the far wall compress beyond their hard-case bounds, so it keeps alpha 0.02 and delta 0.1
 (docs/results.md, "The accurate preset's decay, split").
-``waves``: the fast preset with particle shifting (``shifting=1``, no shift within H of a wall,
-``shifting_walls="none"``), for waves that must travel many wavelengths at d/10 (a long flume,
-a far-field gauge): regular waves lose 0.65 / 0.76 % of their height per wavelength at kd 1.37
-(piston / flap; the fast preset 1.74 / 1.61 %) and 1.85 / 2.03 % at kd 0.8 (2.38 / 2.49 %), 3.6
-/ 5.9 % over 8 wavelengths at kd 1.37; sloshing modes 1-2 damp less (zeta 0.0014 / 0.0032
-against 0.0019 / 0.0042), mode 3 a little more (0.0067 against 0.0061); a still tank's
-currents over its first seconds are twice the fast preset's (0.41 % of sqrt(g d), bound 1 %),
-over 30 s they settle to half (0.6 against 1.2 mm/s rms); every fast-preset hard case holds. It costs ~0.83x the fast preset's particle-steps per second and does not bring the
-WaveAbsorb-v0 returns nearer d/30's (the linear absorber's d/10 return -12.3 % from its d/30
-value, -12.0 % at the fast preset; the zero policy's +11.7 % against +3.4 %), so the environments keep ``fast`` by default. Its scheme
-at d/20 loses 0.67 % per wavelength (kd 1.37, piston): the gain holds at a finer resolution.
-Without the pairs' artificial viscosity (alpha 0) it looked better at d/10 (0.53 %) but lost
-1.05 % at d/20, so it keeps alpha 0.005 (docs/results.md, "Shifting without the walls'
-bands").
+``waves``: the fast preset with particle shifting (``shifting=1``, set in smoothly within H
+of a wall, ``shifting_walls="taper"``), for waves that must travel many wavelengths at d/10 (a
+long flume, a far-field gauge): regular waves lose 0.60 / 0.46 % of their height per
+wavelength at kd 1.37 (piston / flap; the fast preset 1.74 / 1.61 %) and 1.79 / 1.96 % at kd
+0.8 (2.38 / 2.49 %), and arrive three depths out within 4 % of Biesel (-3.9 / -3.9, -2.9 /
+-1.2 %); at d/20 the piston at kd 1.37 loses 0.49 %. Sloshing modes 2-3 damp less (zeta
+0.0035 / 0.0044 against 0.0042 / 0.0061), mode 1 a little more (0.0024 against 0.0019; the
+12-period figure scatters by ~0.001); a still tank's currents over its first seconds are twice
+the fast preset's (0.36 % of sqrt(g d), bound 1 %); every fast-preset hard case holds (the flap
+hinge 10.0 % against its bound 10.2 %). It costs ~0.83x the fast preset's particle-steps per
+second. Measured with the bands unshifted (``"none"``, the preset's first form): it does not
+bring the WaveAbsorb-v0 returns nearer d/30's (the linear absorber's d/10 return -12.3 % from
+its d/30 value, -12.0 % at the fast preset; the zero policy's +11.7 % against +3.4 %), so the
+environments keep ``fast`` by default; without the pairs' artificial viscosity (alpha 0) it
+looked better at d/10 but lost twice as much at d/20, so it keeps alpha 0.005
+(docs/results.md, "Shifting without the walls' bands").
 
 Each preset is the particle spacing over the depth and the scheme's settings (a dict for
 ``solver.schemes.scheme_from``)."""
@@ -51,6 +53,6 @@ PRESETS = {
                                                   "delta": 0.05}},
     "waves": {"dx_over_depth": 1 / 10, "scheme": {"c0_factor": 7.0, "cfl": 0.8, "alpha": 0.005,
                                                    "delta": 0.05, "shifting": 1.0,
-                                                   "shifting_walls": "none"}},
+                                                   "shifting_walls": "taper"}},
     "accurate": {"dx_over_depth": 1 / 30, "scheme": {"c0_factor": 10.0, "cfl": 0.4, "alpha": 0.02}},
 }

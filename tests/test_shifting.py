@@ -19,7 +19,7 @@ from sph_gym.presets import PRESETS
 RHO0, G = 1000.0, 9.81
 FAST_SHIFT = dict(PRESETS["fast"]["scheme"], shifting=0.1)
 SHIFT = {"shifting": 0.1}
-WAVES = PRESETS["waves"]["scheme"]      # shifting 1, the walls' bands unshifted
+WAVES = PRESETS["waves"]["scheme"]      # shifting 1, tapered in the walls' bands
 
 
 def test_still_tank_stays_still_and_hydrostatic():
@@ -118,10 +118,40 @@ def test_walls_unshifted_leave_the_walls_band_alone():
     assert np.count_nonzero(np.abs(S[~near]).max(axis=1)) > 0.3 * (~near).sum()
 
 
+def test_taper_scales_the_sliding_shift_by_the_squared_distance():
+    """``shifting_walls="taper"``: within H of one plane the shift is the sliding one times
+    (s / H)^2 (s the distance), to 1e-9 of the largest; beyond H of every plane the two are the
+    same. Both evaluated on one disordered lattice (each particle moved by up to 0.1 dx)."""
+    d, dx = 0.3, 0.03
+    rng = np.random.default_rng(3)
+    S = {}
+    for mode in ("slide", "taper"):
+        sim = Simulation(scenes.hydrostatic_tank(dim=2, dx=dx, depth=d, length=0.6,
+                                                 scheme=dict(FAST_SHIFT, shifting_walls=mode)))
+        state = sim.state
+        if mode == "slide":
+            xs = state.x + rng.uniform(-0.1 * dx, 0.1 * dx, state.x.shape)
+        sim.set_fluid(xs, state.p)
+        order = np.argsort(sim._pid)            # storage order -> particle order
+        S[mode] = sim.scheme.shift[order, :2].copy()
+        x = sim.particles.x[order]
+        planes, H = sim.planes, sim.H
+    dist = np.array([[np.dot(xi - pl.point[:2], pl.normal[:2]) for pl in planes] for xi in x])
+    near = dist < H
+    mag = np.abs(S["slide"]).max()
+    assert mag > 0.0
+    one = near.sum(axis=1) == 1
+    fac = (np.where(near, np.maximum(dist, 0.0), H).min(axis=1) / H) ** 2
+    assert one.sum() > 20
+    assert np.abs(S["taper"][one] - fac[one, None] * S["slide"][one]).max() <= 1e-9 * mag
+    far = ~near.any(axis=1)
+    assert np.array_equal(S["taper"][far], S["slide"][far])
+
+
 @pytest.mark.parametrize("scheme", [FAST_SHIFT, SHIFT, WAVES], ids=["fast", "scene", "waves"])
 def test_standing_wave_period_coarse(scheme):
     """Mode 1 of a settled tank at d/10 within 3 % of the dispersion relation (+2.1 / +1.2 /
-    2.2 % measured; the default scheme's test asks the same)."""
+    2.2 % measured (fast, scene, "waves"); the default scheme's test asks the same)."""
     r = validation.standing_wave(dx=0.05, dim=2, scheme=scheme)
     assert r["error"] < 0.03, r
 
@@ -137,12 +167,13 @@ def test_biesel_height_at_d10(paddle, period):
 
 
 def test_waves_preset_keeps_the_height_down_a_long_flume():
-    """What the option is for, at the "waves" preset (the fast preset with shifting 1, the
-    walls' bands unshifted): regular waves (piston, kd 1.37, H 0.1 d) down the long flume
-    (``validation.wave_decay``, probes every half wavelength over 8 wavelengths) lose 0.65 %
-    of their height per wavelength (0.67 % at d/20), 1.74 % at the fast preset: below 1 %,
-    within 6 % of Biesel three depths out (-4.5 %). (Shifting 0.1 along the walls: 1.24 %; the
-    flap and kd 0.8 in benchmarks/wave_decay.py, "waves preset".)"""
+    """What the option is for, at the "waves" preset (the fast preset with shifting 1, tapered
+    in the walls' bands): regular waves (piston, kd 1.37, H 0.1 d) down the long flume
+    (``validation.wave_decay``, probes every half wavelength over 8 wavelengths) lose 0.60 %
+    of their height per wavelength (0.49 % at d/20), 1.74 % at the fast preset: below 1 %,
+    within 6 % of Biesel three depths out (-3.9 %). (The bands unshifted: 0.65 %; shifting 0.1
+    along the walls: 1.24 %; the flap and kd 0.8 in benchmarks/wave_decay.py, "waves
+    preset".)"""
     r = validation.wave_decay(paddle="piston", period=1.0, depth=0.3, dx=0.03, scheme=WAVES)
     assert 0.0 < r["decay_per_wavelength"] < 0.010, r["decay_per_wavelength"]
     assert abs(r["first_vs_biesel"]) < 0.06, r["first_vs_biesel"]
@@ -150,8 +181,9 @@ def test_waves_preset_keeps_the_height_down_a_long_flume():
 
 def test_waves_preset_still_tank():
     """The "waves" preset's still d/10 tank: the largest speed from 1 to 4 s below 1 % of
-    sqrt(g d) (0.41 % measured; the fast preset 0.19 %; over 30 s the WaveAbsorb tank settles
-    to 0.6 mm/s rms, the fast preset's to 1.2, benchmarks/still_tank_long.py), hydrostatic
+    sqrt(g d) (0.36 % measured; the fast preset 0.19 %; over 30 s the WaveAbsorb tank settles
+    to 0.6 mm/s rms with the bands unshifted, the fast preset's to 1.2,
+    benchmarks/still_tank_long.py), hydrostatic
     within 2 % at the floor, no particle caught by the walls' safety net."""
     d = 0.3
     r = validation.still_tank(depth=d, length=0.6, dx=d / 10, scheme=WAVES)
@@ -171,7 +203,7 @@ def test_dam_break_front_martin_moyce():
 def test_moving_wall_carries_fluid_and_balances_energy(scheme):
     """The fluid in front of a wall moving at U moves at U (within 3 %: +0.8 / -0.1 %
     measured), and the wall's work becomes the fluid's energy (0.97-1.02 of it: 1.004 /
-    0.992; the "waves" preset +0.9 %, 1.005): the shift moves particles, not momentum across
+    0.992; the "waves" preset +0.6 %, 1.005): the shift moves particles, not momentum across
     the wall."""
     r = validation.moving_wall(speed=0.1, scheme=scheme)
     assert r["speed_ratio"] == pytest.approx(1.0, rel=0.03)

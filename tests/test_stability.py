@@ -37,7 +37,7 @@ FAST_RIEMANN = dict(FAST, dissipation="riemann")
 # the fast preset's cases
 SHIFT = {"shifting": 0.1}
 FAST_SHIFT = dict(FAST, shifting=0.1)
-# the "waves" preset (shifting 1, the walls' bands unshifted): the flap hinge 9.6 % (bound 10.2)
+# the "waves" preset (shifting 1, tapered in the walls' bands): the flap hinge 10.0 % (bound 10.2)
 WAVES = PRESETS["waves"]["scheme"]
 CASES = ([(name, None) for name in sorted(validation.HARD_CASES)]
          + [(name, RIEMANN) for name in sorted(validation.HARD_CASES)

@@ -78,11 +78,11 @@ Fluid = namedtuple("Fluid", "x v rho p a drho inv_rho hyd pr2 wall_power grad gm
 # the scheme's constants as the passes read them (SI units)
 Params = namedtuple("Params", "h mass rho0 g c0 gamma eos alpha nu delta wall_alpha p_min "
                               "c_R s_min lam_smin riemann_eta riemann_floor renormalised wall_pgrad "
-                              "shift_k shift_cap shift_slide")
+                              "shift_k shift_cap shift_walls")
 DISSIPATIONS = ("artificial", "riemann")
 DIFFUSION_CORRECTIONS = ("hydrostatic", "renormalised")
 WALL_PRESSURE_GRADIENTS = ("hydrostatic", "renormalised")   # WCSPH.wall_pressure_gradient
-SHIFTING_WALLS = ("slide", "none")                           # WCSPH.shifting_walls
+SHIFTING_WALLS = ("slide", "none", "taper")                  # WCSPH.shifting_walls
 # a particle's renormalisation matrix M (the identity in a full support) is trusted when it is
 # not nearly flat, det M > RENORM_ISOTROPY (tr M / dim)^dim, and not nearly empty, tr M / dim >
 # RENORM_FILL; otherwise (spray, a string of particles) the hydrostatic gradient stands in.
@@ -183,7 +183,8 @@ class WCSPH(SchemeSettings):
     shifting_walls : str
         What particle shifting does within H of a plane: ``"slide"`` (default) removes the
         component along the plane's normal, so the particles shift along the wall;
-        ``"none"`` does not shift them at all. Sliding relieved a flap's hinge at shifting 0.1
+        ``"none"`` does not shift them at all; ``"taper"`` slides them with the shift scaled
+        by (s / H)^2 at a distance s, so that it sets in smoothly (the "waves" preset's). Sliding relieved a flap's hinge at shifting 0.1
         (5.5 % compression against 10.1 % without shifting; "none" at shifting 1: 9.6 %)
         and damps sloshing mode 3 less, but modes 1-2 and the waves more (docs/results.md,
         "Shifting without the walls' bands"). Needs ``shifting`` > 0.
@@ -308,7 +309,8 @@ class WCSPHStep(TimeStep):
                              sim.s_min, table_lookup(sim.walls.tabs, LAM, sim.s_min, sim.H),
                              settings.riemann_eta if settings.dissipation == "riemann" else 0.0,
                              settings.riemann_floor * self.c0, renorm, wall_pgrad,
-                             shift_k, SHIFT_CAP * sc.h, settings.shifting_walls == "slide")
+                             shift_k, SHIFT_CAP * sc.h,
+                             SHIFTING_WALLS.index(settings.shifting_walls))
         self.speed_limit = self.c0
         self.speed_limit_reason = (f"exceeds the sound speed c0={self.c0:.3g} m/s (the weakly "
                                    f"compressible model broke down)")
@@ -883,7 +885,7 @@ def force_pass(fl, nb, kern, walls, prm, dim):
         w0 = kernel_w(kind, 0.0, H, kc)
         for i in prange(x.shape[0]):
             finish_shift_one(shift, surf, walls, H, m * inv_rho[i] * w0, x[i], dim, i,
-                             prm.shift_slide)
+                             prm.shift_walls)
     if renorm:
         eos, rho0, gamma = prm.eos, prm.rho0, prm.gamma
         for i in prange(x.shape[0]):
@@ -908,11 +910,12 @@ def force_pass(fl, nb, kern, walls, prm, dim):
 
 
 @njit(cache=True, inline="always")
-def finish_shift_one(shift, surf, walls, H, self_w, xi, dim, i, slide):
+def finish_shift_one(shift, surf, walls, H, self_w, xi, dim, i, wall_mode):
     """Turn particle i's pair sums (``force_pass``) into the shift's direction sum
     (``WCSPH.shifting``; the drift multiplies it by -shifting v_ref dt H^2 / h): the walls'
     missing volume (Gam) completes the completeness; within H of a plane the component along
-    its normal goes (plane by plane; all of it where not ``slide``); at the free surface
+    its normal goes (plane by plane; ``wall_mode`` indexes SHIFTING_WALLS: 1 "none", all of
+    it; 2 "taper", the rest scaled by (s / H)^2 too); at the free surface
     (completeness < SHIFT_SURFACE) and within H of a surface particle of the last pass, all
     of it. Leaves the completeness in ``surf`` for the next pass."""
     planes = walls.planes
@@ -926,11 +929,19 @@ def finish_shift_one(shift, surf, walls, H, self_w, xi, dim, i, slide):
         if not (s < H):
             continue
         c += table_lookup(tabs, GAM, s, H)
-        if not slide:
+        if wall_mode == 1:
             s0 = 0.0
             s1 = 0.0
             s2 = 0.0
             continue
+        if wall_mode == 2:
+            # a shift that sets in smoothly with the distance: a step at s = H would crowd
+            # the particles at the band's edge
+            fac = max(s, 0.0) / H
+            fac *= fac
+            s0 *= fac
+            s1 *= fac
+            s2 *= fac
         # the wall's own pressure keeps a particle at its distance (completing the sum with
         # the mirror half-space's -Lam(s) n instead leaves a settled lattice 0.035 / dx off
         # balance at s = dx/2 -- the sum is discrete, Lam an integral -- and a still tank
