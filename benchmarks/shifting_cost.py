@@ -1,6 +1,6 @@
 """What particle shifting costs: particle-steps per second of a 2-D piston wave machine at
 d/10 (the fast preset; 4 m flume with its absorbing zone, 1,330 particles) without and with
-``shifting=0.1`` and at the "waves" preset (shifting 1, the walls' bands unshifted), on 1
+``shifting=0.1`` and at the "waves" preset (shifting 1, tapered in the walls' bands), on 1
 and 2 threads, best of ``--repeats`` alternating runs of 6 simulated seconds after 0.2 s
 (compile time excluded); the error it buys is in docs/results.md ("Particle shifting",
 "Shifting without the walls' bands": the waves' decay per wavelength, sloshing damping).

@@ -76,7 +76,7 @@ def configs(quick):
             out.append((case, "fast preset, shifting 0.1",
                         {"dx": dx_levels[case][0],
                          "scheme": dict(FAST_SCHEME, shifting=0.1)}))
-            # the "waves" preset: shifting 1, the walls' bands unshifted
+            # the "waves" preset: shifting 1, tapered in the walls' bands
             out.append((case, "waves preset", {"dx": dx_levels[case][0],
                                                "scheme": dict(PRESETS["waves"]["scheme"])}))
             out.append((case, "old fast preset", {"dx": dx_levels[case][0],

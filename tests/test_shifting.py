@@ -143,6 +143,8 @@ def test_taper_scales_the_sliding_shift_by_the_squared_distance():
     one = near.sum(axis=1) == 1
     fac = (np.where(near, np.maximum(dist, 0.0), H).min(axis=1) / H) ** 2
     assert one.sum() > 20
+    # the comparison bites: shifts near a plane, well inside its band, that the taper scales
+    assert np.abs(S["slide"][one & (fac < 0.5)]).max() > 0.01 * mag
     assert np.abs(S["taper"][one] - fac[one, None] * S["slide"][one]).max() <= 1e-9 * mag
     far = ~near.any(axis=1)
     assert np.array_equal(S["taper"][far], S["slide"][far])
@@ -181,8 +183,8 @@ def test_waves_preset_keeps_the_height_down_a_long_flume():
 
 def test_waves_preset_still_tank():
     """The "waves" preset's still d/10 tank: the largest speed from 1 to 4 s below 1 % of
-    sqrt(g d) (0.36 % measured; the fast preset 0.19 %; over 30 s the WaveAbsorb tank settles
-    to 0.6 mm/s rms with the bands unshifted, the fast preset's to 1.2,
+    sqrt(g d) (0.36 % measured; the fast preset 0.19 %; over 30 s the WaveAbsorb tank's rms
+    speed falls from 4.0 to 1.3 mm/s, the fast preset's from 5.8 to 1.2,
     benchmarks/still_tank_long.py), hydrostatic
     within 2 % at the floor, no particle caught by the walls' safety net."""
     d = 0.3
