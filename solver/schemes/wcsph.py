@@ -315,7 +315,11 @@ class WCSPHStep(TimeStep):
         self.speed_limit_reason = (f"exceeds the sound speed c0={self.c0:.3g} m/s (the weakly "
                                    f"compressible model broke down)")
         self._kick = CompiledCall(kick_drift)
-        self._close = CompiledCall(summation_step if self._summation else continuity_step)
+        # the presets' configuration takes the 2-D fast passes (same formulas; "the 2-D fast
+        # path" below); every other the general ones
+        self.fast_path = (dim == 2 and not self._summation and not renorm and not wall_pgrad
+                          and self.params.riemann_eta == 0.0 and self.params.nu == 0.0)
+        self.select_passes(self.fast_path)
         sa = sim.scheme_arrays()
         # the arrays are updated in place (never reallocated), so the tuples are built once
         self._fluid = Fluid(sa.x, sa.v, sa.rho, sa.p, self.a, self.drho, self.inv_rho,
@@ -326,6 +330,24 @@ class WCSPHStep(TimeStep):
     def fluid(self):
         """The ``Fluid`` tuple the passes take."""
         return self._fluid
+
+    def select_passes(self, fast):
+        """Use the 2-D fast passes (``fast``; only where ``fast_path`` allows them) or the
+        general ones. The two agree to round-off; the tests compare them."""
+        if fast and not self.fast_path:
+            raise ValueError("fast passes need a 2-D continuity-density scheme with artificial "
+                             "viscosity, the hydrostatic delta correction, no laminar viscosity "
+                             "and the hydrostatic wall pressure gradient")
+        self._fast = fast
+        self._close = CompiledCall(continuity_step_2d if fast else
+                                   summation_step if self._summation else continuity_step)
+
+    def _force(self):
+        s = self.sim
+        if self._fast:
+            force_pass_2d(self._fluid, s.neighbours, s.kernel, s.walls, self.params)
+        else:
+            force_pass(self._fluid, s.neighbours, s.kernel, s.walls, self.params, s.dim)
 
     def initial_density(self, p_hydrostatic):
         st = self.settings
@@ -338,10 +360,10 @@ class WCSPHStep(TimeStep):
         if self._summation:
             summation_pass(fl, s.neighbours, s.kernel, s.walls, self.params, s.dim)
         pressure_prepare(fl, self.params, s.dim)
-        force_pass(fl, s.neighbours, s.kernel, s.walls, self.params, s.dim)
+        self._force()
         if self.shift.shape[0] > 0:     # once more, now that the surface particles are known
             pressure_prepare(fl, self.params, s.dim)
-            force_pass(fl, s.neighbours, s.kernel, s.walls, self.params, s.dim)
+            self._force()
         self.stats[S_VMAX] = np.sqrt((fl.v ** 2).sum(axis=1)).max()
         self.stats[S_AMAX] = np.sqrt((self.a ** 2).sum(axis=1)).max()
 
@@ -359,8 +381,12 @@ class WCSPHStep(TimeStep):
         disp = self._kick(fl, self._x_ref, s.walls.planes, self.params, dt, s.dim, self.stats)
         if s.lists_stale(disp):
             s.rebuild_neighbours()
-        self._close(fl, s.neighbours, s.kernel, s.walls, self.params, s.domain, dt, s.dim,
-                    self.stats)
+        if self._fast:
+            self._close(fl, s.neighbours, s.kernel, s.walls, self.params, s.domain, dt,
+                        self.stats)
+        else:
+            self._close(fl, s.neighbours, s.kernel, s.walls, self.params, s.domain, dt, s.dim,
+                        self.stats)
 
 
 # ------------------------------------------------------------------------ the passes
@@ -1082,6 +1108,173 @@ def summation_step(fl, nb, kern, walls, prm, dom, dt, dim, stats):
     pressure_prepare(fl, prm, dim)
     force_pass(fl, nb, kern, walls, prm, dim)
     kick_absorb_check(fl, dom, prm.mass, dt, dim, stats)
+
+
+# ------------------------------------------------------------------------ the 2-D fast path
+# The presets' configuration -- 2-D, continuity density, artificial viscosity, the hydrostatic
+# delta correction, no laminar viscosity, the walls' hydrostatic pressure gradient, with or
+# without shifting -- has pair loops of its own. The general passes read their options at run
+# time, and Numba compiles each prange body as a function of its own, to which those options
+# are run-time arguments: every optional term's branches, sums and scatters (and the 3-D
+# components) stay live in its pair loop. These loops are the general ones with those removed
+# (the same formulas in the same order; their trajectories agree to round-off,
+# tests/unit/test_forces.py): the fast preset's force pass runs 1.5x and its continuity pass
+# 1.4x faster (docs/results.md, "The 2-D fast path"). (Specialising the general passes by
+# argument type instead compiled them once per combination of options, ~70 s each.)
+@njit(cache=True, parallel=True, fastmath=FASTMATH)
+def continuity_pass_2d(fl, nb, kern, walls, prm):
+    """``continuity_pass`` for the fast path (2-D, hydrostatic delta correction)."""
+    x = fl.x
+    v = fl.v
+    rho = fl.rho
+    p = fl.p
+    inv_rho = fl.inv_rho
+    drho_out = fl.drho
+    hyd = fl.hyd
+    nbr = nb.nbr
+    nnbr = nb.nnbr
+    slab = nb.slab
+    kind = kern.kind
+    kc = kern.c
+    H = kern.H
+    H2 = H * H
+    m = prm.mass
+    g = prm.g
+    dcoef = prm.delta * prm.h * prm.c0 * 2.0 * m
+    for colour in range(2):
+        for k in prange(colour_slabs(slab, colour)):
+            lo, hi = slab_range(slab, colour, k)
+            for i in range(lo, hi):
+                dr = 0.0
+                rhoi = rho[i]
+                hydi = hyd[i]
+                iri = inv_rho[i]
+                xi0 = x[i, 0]
+                xi1 = x[i, 1]
+                vi0 = v[i, 0]
+                vi1 = v[i, 1]
+                for jj in range(nnbr[i]):
+                    j = nbr[i, jj]
+                    r0 = xi0 - x[j, 0]
+                    r1 = xi1 - x[j, 1]
+                    rr = r0 * r0 + r1 * r1
+                    if rr >= H2:
+                        continue
+                    f = kernel_f(kind, math.sqrt(rr), H, kc)       # grad_i W = -f r_ij
+                    cont = m * f * ((vi0 - v[j, 0]) * r0 + (vi1 - v[j, 1]) * r1)
+                    dj = -cont
+                    dr -= cont
+                    # less the hydrostatic difference between their heights
+                    diff = rho[j] - rhoi - 0.5 * (hydi + hyd[j]) * r1
+                    dr += dcoef * diff * f * inv_rho[j]
+                    dj -= dcoef * diff * f * iri
+                    drho_out[j] += dj
+                w_dr, _, _, _, _, _ = plane_terms(walls, kern, x[i], vi0, vi1, 0.0, rhoi, 0.0,
+                                                  p[i], g, 0.0, 2)
+                drho_out[i] += dr + w_dr
+
+
+@njit(cache=True, parallel=True, fastmath=FASTMATH)
+def force_pass_2d(fl, nb, kern, walls, prm):
+    """``force_pass`` for the fast path (2-D, artificial viscosity; particle shifting's sums
+    where it is on)."""
+    x = fl.x
+    v = fl.v
+    rho = fl.rho
+    p = fl.p
+    inv_rho = fl.inv_rho
+    pr2 = fl.pr2
+    a_out = fl.a
+    wall_power = fl.wall_power
+    shift = fl.shift
+    surf = fl.surf
+    nbr = nb.nbr
+    nnbr = nb.nnbr
+    slab = nb.slab
+    kind = kern.kind
+    kc = kern.c
+    H = kern.H
+    H2 = H * H
+    hs = prm.h
+    eps = VISC_EPS * hs * hs
+    m = prm.mass
+    g = prm.g
+    av = 2.0 * prm.alpha * prm.c0 * hs
+    visc_w = prm.wall_alpha * prm.c0 * hs * hs * 2.0
+    for colour in range(2):
+        for k in prange(colour_slabs(slab, colour)):
+            shifting = shift.shape[0] > 0      # (read in the body: see above)
+            lo, hi = slab_range(slab, colour, k)
+            for i in range(lo, hi):
+                ax = 0.0
+                ay = 0.0
+                rhoi = rho[i]
+                pi_r2 = pr2[i]
+                xi0 = x[i, 0]
+                xi1 = x[i, 1]
+                vi0 = v[i, 0]
+                vi1 = v[i, 1]
+                vol_i = m * inv_rho[i]
+                sh0 = 0.0
+                sh1 = 0.0
+                shc = 0.0
+                shb = 0.0
+                surf_i = surf[i] if shifting else 1.0
+                for jj in range(nnbr[i]):
+                    j = nbr[i, jj]
+                    r0 = xi0 - x[j, 0]
+                    r1 = xi1 - x[j, 1]
+                    rr = r0 * r0 + r1 * r1
+                    if rr >= H2:
+                        continue
+                    r = math.sqrt(rr)
+                    f = kernel_f(kind, r, H, kc)       # grad_i W = -f r_ij
+                    vr = (vi0 - v[j, 0]) * r0 + (vi1 - v[j, 1]) * r1
+                    coef = pi_r2 + pr2[j] - av * min(vr, 0.0) / ((rr + eps) * (rhoi + rho[j]))
+                    sc = m * coef * f
+                    ax += sc * r0
+                    ay += sc * r1
+                    a_out[j, 0] -= sc * r0
+                    a_out[j, 1] -= sc * r1
+                    if shifting:
+                        w = kernel_w(kind, r, H, kc)
+                        vj = m * inv_rho[j]
+                        sh0 -= vj * f * r0
+                        sh1 -= vj * f * r1
+                        shc += vj * w
+                        shift[j, 0] += vol_i * f * r0
+                        shift[j, 1] += vol_i * f * r1
+                        shift[j, 2] += vol_i * w
+                        if surf[j] < SHIFT_SURFACE:
+                            shb = 1.0
+                        if surf_i < SHIFT_SURFACE:
+                            shift[j, 3] = 1.0
+                _, wx, wy, _, pw, _ = plane_terms(walls, kern, x[i], vi0, vi1, 0.0, rhoi,
+                                                  pi_r2, p[i], g, visc_w, 2)
+                wall_power[i] = m * pw
+                if shifting:
+                    shift[i, 0] += sh0
+                    shift[i, 1] += sh1
+                    shift[i, 2] += shc
+                    if shb > 0.0:
+                        shift[i, 3] = 1.0
+                a_out[i, 0] += ax + wx
+                a_out[i, 1] += ay + wy
+                a_out[i, 1] -= g
+    if shift.shape[0] > 0:
+        w0 = kernel_w(kind, 0.0, H, kc)
+        for i in prange(x.shape[0]):
+            finish_shift_one(shift, surf, walls, H, m * inv_rho[i] * w0, x[i], 2, i,
+                             prm.shift_walls)
+
+
+@njit(cache=True)
+def continuity_step_2d(fl, nb, kern, walls, prm, dom, dt, stats):
+    """``continuity_step`` on the 2-D fast passes."""
+    continuity_pass_2d(fl, nb, kern, walls, prm)
+    update_density_pressure(fl, prm, dt, 2)
+    force_pass_2d(fl, nb, kern, walls, prm)
+    kick_absorb_check(fl, dom, prm.mass, dt, 2, stats)
 
 
 __all__ = ["WCSPH", "WCSPHStep", "Fluid", "Params", "N_STATS"]

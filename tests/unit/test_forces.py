@@ -62,3 +62,38 @@ def test_free_blob_feels_only_gravity():
     a = sim.scheme.a
     np.testing.assert_allclose(a.sum(axis=0), [0.0, -sc.physics.g * sim.n],
                                atol=1e-11 * np.abs(a).sum())
+
+
+@pytest.mark.parametrize("scheme", [
+    {"c0_factor": 7.0, "cfl": 0.8, "alpha": 0.005, "delta": 0.05},                 # fast preset
+    {"c0_factor": 7.0, "cfl": 0.8, "alpha": 0.005, "delta": 0.05, "shifting": 1.0,
+     "shifting_walls": "taper"}])                                                  # waves preset
+def test_fast_passes_match_the_general_ones(scheme):
+    """The 2-D fast passes (``WCSPHStep.fast_path``) are the general passes with the options
+    that are off removed: a flap wave machine's state after 300 steps (0.7 s) agrees to round-off."""
+    runs = []
+    for fast in (True, False):
+        sim = Simulation(scenes.wave_machine(dx=0.03, paddle="flap", scheme=scheme))
+        assert sim.scheme.fast_path
+        sim.scheme.select_passes(fast)
+        for _ in range(300):
+            sim.step()
+        runs.append(sim.state)
+    a, b = runs
+    assert np.abs(a.v).max() > 0.01                  # the flap has moved the water
+    np.testing.assert_allclose(a.x, b.x, rtol=0, atol=1e-9)
+    np.testing.assert_allclose(a.v, b.v, rtol=0, atol=1e-8)
+    np.testing.assert_allclose(a.rho, b.rho, rtol=0, atol=1e-6)
+
+
+@pytest.mark.parametrize("scheme, dim, fast", [
+    (None, 2, True), ({"density": "summation"}, 2, False), ({"dissipation": "riemann"}, 2, False),
+    ({"diffusion_correction": "renormalised"}, 2, False),
+    ({"wall_pressure_gradient": "renormalised"}, 2, False), (None, 3, False)])
+def test_fast_path_taken_only_where_it_applies(scheme, dim, fast):
+    sc = scenes.hydrostatic_tank(dim=dim, dx=0.05, scheme=scheme)
+    sim = Simulation(sc)
+    assert sim.scheme.fast_path is fast
+    if not fast:
+        with pytest.raises(ValueError, match="fast passes need"):
+            sim.scheme.select_passes(True)
