@@ -16,7 +16,8 @@ integration), ``support35`` / ``support28`` (kernel support 3.5 / 2.8 dx instead
 neighbours), ``still`` (H = 0.001 d: the same scene and window without a wave to speak of;
 its kinetic-energy columns times (0.001 / 0.1)^2 are the still water's share of the base
 case's), ``T15`` / ``flap_T15`` (T = 1.5 s, kd = 0.80: the long end of issue 11's kd range);
-``base_pgrad``, ``flap_pgrad``, ``T15_pgrad``, ``flap_T15_pgrad``: those four with
+``waves``, ``flap_waves``, ``T15_waves``, ``flap_T15_waves``: the four paddle cases at the
+"waves" preset (``shifting=1, shifting_walls="taper"``); ``base_pgrad``, ``flap_pgrad``, ``T15_pgrad``, ``flap_T15_pgrad``: those four with
 ``wall_pressure_gradient="renormalised"``. Each runs a flume of 3 d + 5 wavelengths with an absorbing zone over the
 last (its reflection returns after the window) and measures over 4 periods from the time the
 front has passed the last gauge plus 2 periods.
@@ -67,6 +68,11 @@ CASES = {
     "T15": {"period": 1.5},
     "flap_T15": {"paddle": "flap", "period": 1.5},
 }
+# the four paddle cases at the "waves" preset (the fast one with particle shifting, tapered at
+# the walls)
+WAVES = {"shifting": 1.0, "shifting_walls": "taper"}
+CASES.update({"waves": dict(WAVES), "flap_waves": dict(WAVES, paddle="flap"),
+              "T15_waves": dict(WAVES, period=1.5), "flap_T15_waves": dict(WAVES, paddle="flap", period=1.5)})
 # each of the four paddle cases again with the walls' renormalised pressure gradient
 PGRAD = {"wall_pressure_gradient": "renormalised"}
 CASES.update({f"{k}_pgrad": dict(CASES[k], **PGRAD) for k in ("base", "flap", "T15", "flap_T15")})
