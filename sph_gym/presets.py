@@ -35,12 +35,14 @@ long flume, a far-field gauge): regular waves lose 0.60 / 0.46 % of their height
 wavelength at kd 1.37 (piston / flap; the fast preset 1.74 / 1.61 %) and 1.79 / 1.96 % at kd
 0.8 (2.38 / 2.49 %), and arrive at the first gauge three depths out within 4 % of Biesel
 (-3.9 / -3.9, -2.9 / -1.2 %; one gauge scatters by +-1.5 %, and WaveMachine-v0's probe reads
--5.3 % against the fast preset's -4.1 %); at d/20 the piston at kd 1.37 loses 0.49 %. Sloshing modes 2-3 damp less (zeta
+-5.3 % against the fast preset's -4.1 %; a fit over 13 gauges puts it at -2.7 / -2.5, -2.1 /
+-1.1 % against the fast preset's -3.1 / -3.7, -1.5 / -1.7 %); at d/20 the piston at kd 1.37 loses 0.49 %. Sloshing modes 2-3 damp less (zeta
 0.0035 / 0.0044 against 0.0042 / 0.0061), mode 1 a little more (0.0024 against 0.0019; the
 12-period figure scatters by ~0.001); a still tank's currents over its first seconds are twice
 the fast preset's (0.36 % of sqrt(g d), bound 1 %); every fast-preset hard case holds (the flap
 hinge 10.0 % against its bound 10.2 %). It costs 0.81x the fast preset's particle-steps per
-second on one thread (WaveMachine-v0 59 against 71 env steps/s). Measured with the bands unshifted (``"none"``, the preset's first form): it does not
+second on one thread (WaveMachine-v0 59 against 71 env steps/s; 79 against 88 since the 2-D
+fast path, session 25). Measured with the bands unshifted (``"none"``, the preset's first form): it does not
 bring the WaveAbsorb-v0 returns nearer d/30's (the linear absorber's d/10 return -12.3 % from
 its d/30 value, -12.0 % at the fast preset; the zero policy's +11.7 % against +3.4 %), so the
 environments keep ``fast`` by default; without the pairs' artificial viscosity (alpha 0) it

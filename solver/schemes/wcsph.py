@@ -319,6 +319,7 @@ class WCSPHStep(TimeStep):
         # path" below); every other the general ones
         self.fast_path = (dim == 2 and not self._summation and not renorm and not wall_pgrad
                           and self.params.riemann_eta == 0.0 and self.params.nu == 0.0)
+        self._shift_on = np.empty((0,) * (2 if shifting else 1))   # force_pass_2d's switch
         self.select_passes(self.fast_path)
         sa = sim.scheme_arrays()
         # the arrays are updated in place (never reallocated), so the tuples are built once
@@ -345,7 +346,7 @@ class WCSPHStep(TimeStep):
     def _force(self):
         s = self.sim
         if self._fast:
-            force_pass_2d(self._fluid, s.neighbours, s.kernel, s.walls, self.params)
+            force_pass_2d(self._fluid, s.neighbours, s.kernel, s.walls, self.params, self._shift_on)
         else:
             force_pass(self._fluid, s.neighbours, s.kernel, s.walls, self.params, s.dim)
 
@@ -383,7 +384,7 @@ class WCSPHStep(TimeStep):
             s.rebuild_neighbours()
         if self._fast:
             self._close(fl, s.neighbours, s.kernel, s.walls, self.params, s.domain, dt,
-                        self.stats)
+                        self._shift_on, self.stats)
         else:
             self._close(fl, s.neighbours, s.kernel, s.walls, self.params, s.domain, dt, s.dim,
                         self.stats)
@@ -1117,10 +1118,10 @@ def summation_step(fl, nb, kern, walls, prm, dom, dt, dim, stats):
 # time, and Numba compiles each prange body as a function of its own, to which those options
 # are run-time arguments: every optional term's branches, sums and scatters (and the 3-D
 # components) stay live in its pair loop. These loops are the general ones with those removed
-# (the same formulas in the same order; their trajectories agree to round-off,
-# tests/unit/test_forces.py): the fast preset's force pass runs 1.5x and its continuity pass
-# 1.4x faster (docs/results.md, "The 2-D fast path"). (Specialising the general passes by
-# argument type instead compiled them once per combination of options, ~70 s each.)
+# and the walls' terms in a loop of their own (the same formulas; their trajectories agree to
+# round-off, tests/unit/test_forces.py): the fast preset's solver step runs ~1.5x faster
+# (docs/results.md, "The 2-D fast path"). (Specialising the general passes by argument type
+# instead compiled them once per combination of options, 60-70 s each.)
 @njit(cache=True, parallel=True, fastmath=FASTMATH)
 def continuity_pass_2d(fl, nb, kern, walls, prm):
     """``continuity_pass`` for the fast path (2-D, hydrostatic delta correction)."""
@@ -1169,15 +1170,20 @@ def continuity_pass_2d(fl, nb, kern, walls, prm):
                     dr += dcoef * diff * f * inv_rho[j]
                     dj -= dcoef * diff * f * iri
                     drho_out[j] += dj
-                w_dr, _, _, _, _, _ = plane_terms(walls, kern, x[i], vi0, vi1, 0.0, rhoi, 0.0,
-                                                  p[i], g, 0.0, 2)
-                drho_out[i] += dr + w_dr
+                drho_out[i] += dr
+    # the walls' terms in a loop of their own: inlined in the pair loop they cost it ~30 %
+    for i in prange(x.shape[0]):
+        w_dr, _, _, _, _, _ = plane_terms(walls, kern, x[i], v[i, 0], v[i, 1], 0.0, rho[i], 0.0,
+                                          p[i], g, 0.0, 2)
+        drho_out[i] += w_dr
 
 
 @njit(cache=True, parallel=True, fastmath=FASTMATH)
-def force_pass_2d(fl, nb, kern, walls, prm):
+def force_pass_2d(fl, nb, kern, walls, prm, shift_on):
     """``force_pass`` for the fast path (2-D, artificial viscosity; particle shifting's sums
-    where it is on)."""
+    where it is on: ``shift_on``, a zero-size array of rank 2 (on) or 1 (off), so that each
+    compiles apart -- as a run-time branch the shifting sums cost the fast preset's pair loop
+    ~17 %)."""
     x = fl.x
     v = fl.v
     rho = fl.rho
@@ -1203,7 +1209,7 @@ def force_pass_2d(fl, nb, kern, walls, prm):
     visc_w = prm.wall_alpha * prm.c0 * hs * hs * 2.0
     for colour in range(2):
         for k in prange(colour_slabs(slab, colour)):
-            shifting = shift.shape[0] > 0      # (read in the body: see above)
+            shifting = shift_on.ndim == 2      # (read in the body: see above)
             lo, hi = slab_range(slab, colour, k)
             for i in range(lo, hi):
                 ax = 0.0
@@ -1249,18 +1255,20 @@ def force_pass_2d(fl, nb, kern, walls, prm):
                             shb = 1.0
                         if surf_i < SHIFT_SURFACE:
                             shift[j, 3] = 1.0
-                _, wx, wy, _, pw, _ = plane_terms(walls, kern, x[i], vi0, vi1, 0.0, rhoi,
-                                                  pi_r2, p[i], g, visc_w, 2)
-                wall_power[i] = m * pw
                 if shifting:
                     shift[i, 0] += sh0
                     shift[i, 1] += sh1
                     shift[i, 2] += shc
                     if shb > 0.0:
                         shift[i, 3] = 1.0
-                a_out[i, 0] += ax + wx
-                a_out[i, 1] += ay + wy
-                a_out[i, 1] -= g
+                a_out[i, 0] += ax
+                a_out[i, 1] += ay
+    for i in prange(x.shape[0]):         # the walls, as in continuity_pass_2d
+        _, wx, wy, _, pw, _ = plane_terms(walls, kern, x[i], v[i, 0], v[i, 1], 0.0, rho[i],
+                                          pr2[i], p[i], g, visc_w, 2)
+        wall_power[i] = m * pw
+        a_out[i, 0] += wx
+        a_out[i, 1] += wy - g
     if shift.shape[0] > 0:
         w0 = kernel_w(kind, 0.0, H, kc)
         for i in prange(x.shape[0]):
@@ -1269,11 +1277,11 @@ def force_pass_2d(fl, nb, kern, walls, prm):
 
 
 @njit(cache=True)
-def continuity_step_2d(fl, nb, kern, walls, prm, dom, dt, stats):
+def continuity_step_2d(fl, nb, kern, walls, prm, dom, dt, shift_on, stats):
     """``continuity_step`` on the 2-D fast passes."""
     continuity_pass_2d(fl, nb, kern, walls, prm)
     update_density_pressure(fl, prm, dt, 2)
-    force_pass_2d(fl, nb, kern, walls, prm)
+    force_pass_2d(fl, nb, kern, walls, prm, shift_on)
     kick_absorb_check(fl, dom, prm.mass, dt, 2, stats)
 
 
