@@ -41,8 +41,9 @@ wavelength at kd 1.37 (piston / flap; the fast preset 1.74 / 1.61 %) and 1.79 / 
 12-period figure scatters by ~0.001); a still tank's currents over its first seconds are twice
 the fast preset's (0.36 % of sqrt(g d), bound 1 %); every fast-preset hard case holds (the flap
 hinge 10.0 % against its bound 10.2 %). It costs 0.81x the fast preset's particle-steps per
-second on one thread (WaveMachine-v0 59 against 71 env steps/s; 79 against 88 since the 2-D
-fast path, session 25). Measured with the bands unshifted (``"none"``, the preset's first form): it does not
+second on one thread (WaveMachine-v0 59 against 71 env steps/s), measured before the 2-D fast
+path; since it (session 25) WaveMachine-v0 runs 79 against 88 env steps/s on one thread
+(0.90x), 142 against 168 on two. Measured with the bands unshifted (``"none"``, the preset's first form): it does not
 bring the WaveAbsorb-v0 returns nearer d/30's (the linear absorber's d/10 return -12.3 % from
 its d/30 value, -12.0 % at the fast preset; the zero policy's +11.7 % against +3.4 %), so the
 environments keep ``fast`` by default; without the pairs' artificial viscosity (alpha 0) it

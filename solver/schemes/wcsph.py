@@ -1124,7 +1124,8 @@ def summation_step(fl, nb, kern, walls, prm, dom, dt, dim, stats):
 # instead compiled them once per combination of options, 60-70 s each.)
 @njit(cache=True, parallel=True, fastmath=FASTMATH)
 def continuity_pass_2d(fl, nb, kern, walls, prm):
-    """``continuity_pass`` for the fast path (2-D, hydrostatic delta correction)."""
+    """``continuity_pass`` for the fast path (2-D, hydrostatic delta correction; at delta 0
+    its term adds exact zeros)."""
     x = fl.x
     v = fl.v
     rho = fl.rho
@@ -1171,7 +1172,7 @@ def continuity_pass_2d(fl, nb, kern, walls, prm):
                     dj -= dcoef * diff * f * iri
                     drho_out[j] += dj
                 drho_out[i] += dr
-    # the walls' terms in a loop of their own: inlined in the pair loop they cost it ~30 %
+    # the walls' terms in a loop of their own: inlined, they made a bare pair loop 1.36x slower
     for i in prange(x.shape[0]):
         w_dr, _, _, _, _, _ = plane_terms(walls, kern, x[i], v[i, 0], v[i, 1], 0.0, rho[i], 0.0,
                                           p[i], g, 0.0, 2)
@@ -1182,8 +1183,8 @@ def continuity_pass_2d(fl, nb, kern, walls, prm):
 def force_pass_2d(fl, nb, kern, walls, prm, shift_on):
     """``force_pass`` for the fast path (2-D, artificial viscosity; particle shifting's sums
     where it is on: ``shift_on``, a zero-size array of rank 2 (on) or 1 (off), so that each
-    compiles apart -- as a run-time branch the shifting sums cost the fast preset's pair loop
-    ~17 %)."""
+    compiles apart -- as a run-time branch the shifting sums made the fast preset's force pass
+    1.2x slower)."""
     x = fl.x
     v = fl.v
     rho = fl.rho

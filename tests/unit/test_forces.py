@@ -5,8 +5,9 @@ import pytest
 from numba import njit
 
 from solver import Simulation, scenes
-from solver.scene import FluidBlock
+from solver.scene import FluidBlock, Physics
 from solver.walls import plane_terms
+from sph_gym.presets import PRESETS
 
 
 @njit(cache=True)
@@ -76,6 +77,7 @@ def test_fast_passes_match_the_general_ones(scheme):
         sim = Simulation(scenes.wave_machine(dx=0.03, paddle="flap", scheme=scheme))
         assert sim.scheme.fast_path
         sim.scheme.select_passes(fast)
+        sim.scheme.evaluate()       # (the constructor's evaluation ran on the fast passes)
         for _ in range(300):
             sim.step()
         runs.append(sim.state)
@@ -86,12 +88,14 @@ def test_fast_passes_match_the_general_ones(scheme):
     np.testing.assert_allclose(a.rho, b.rho, rtol=0, atol=1e-6)
 
 
-@pytest.mark.parametrize("scheme, dim, fast", [
-    (None, 2, True), ({"density": "summation"}, 2, False), ({"dissipation": "riemann"}, 2, False),
-    ({"diffusion_correction": "renormalised"}, 2, False),
-    ({"wall_pressure_gradient": "renormalised"}, 2, False), (None, 3, False)])
-def test_fast_path_taken_only_where_it_applies(scheme, dim, fast):
-    sc = scenes.hydrostatic_tank(dim=dim, dx=0.05, scheme=scheme)
+@pytest.mark.parametrize("scheme, dim, nu, fast", [
+    (None, 2, 0.0, True), (PRESETS["accurate"]["scheme"], 2, 0.0, True),
+    ({"density": "summation"}, 2, 0.0, False), ({"dissipation": "riemann"}, 2, 0.0, False),
+    ({"diffusion_correction": "renormalised"}, 2, 0.0, False),
+    ({"wall_pressure_gradient": "renormalised"}, 2, 0.0, False), (None, 2, 1e-3, False),
+    (None, 3, 0.0, False)])
+def test_fast_path_taken_only_where_it_applies(scheme, dim, nu, fast):
+    sc = scenes.hydrostatic_tank(dim=dim, dx=0.05, scheme=scheme, physics=Physics(nu=nu))
     sim = Simulation(sc)
     assert sim.scheme.fast_path is fast
     if not fast:
