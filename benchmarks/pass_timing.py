@@ -3,9 +3,11 @@ env steps of the Biesel sine, each compiled pass called alone in blocks of ``--c
 fastest of ``--blocks`` blocks kept (a shared machine is noisy), for the 2-D fast path and the
 general passes on the same state (``WCSPHStep.fast_path``, docs/results.md "The 2-D fast path").
 The passes are called with dt = 0, so the state does not move; the pair counts are printed
-beside them. The error paired with these figures: the two paths' trajectories agree to
-round-off (tests/unit/test_forces.py), and WaveMachine-v0's wave height at its probe is in
-``benchmarks/env_speed.py``.
+beside them. The fast path's continuity pass also leaves the pairs within H for its force pass
+(``wcsph.Pairs``), and its kick-drift packs the neighbour rows both read (``Fluid.q``), so the
+kick-drift row is the fast path's. The error paired with these figures: the two paths'
+trajectories agree to round-off (tests/unit/test_forces.py), and WaveMachine-v0's wave height
+at its probe is in ``benchmarks/env_speed.py``.
 
     python benchmarks/pass_timing.py [--preset fast] [--threads 1] [--blocks 15] [--calls 200]
 
@@ -60,6 +62,7 @@ def main(argv=None):
     if not st.fast_path:
         raise SystemExit(f"preset {a.preset!r} does not take the 2-D fast path")
     fl, prm, nb, kern, walls, dim = st.fluid(), st.params, s.neighbours, s.kernel, s.walls, s.dim
+    pairs = st._fast_pairs()
     listed = int(nb.nnbr.sum())
     within = 0
     for i in range(s.n):
@@ -67,17 +70,19 @@ def main(argv=None):
         within += int((((fl.x[i] - fl.x[js]) ** 2).sum(axis=1) < kern.H ** 2).sum())
     b, c = a.blocks, a.calls
     rows = [
-        ("continuity pass", best_us(W.continuity_pass_2d, (fl, nb, kern, walls, prm), b, c),
+        ("continuity pass", best_us(W.continuity_pass_2d, (fl, nb, kern, walls, prm, pairs), b, c),
          best_us(W.continuity_pass, (fl, nb, kern, walls, prm, dim), b, c)),
-        ("force pass", best_us(W.force_pass_2d, (fl, nb, kern, walls, prm, st._shift_on), b, c),
+        ("force pass", best_us(W.force_pass_2d, (fl, nb, kern, walls, prm, st._shift_on, pairs),
+                               b, c),
          best_us(W.force_pass, (fl, nb, kern, walls, prm, dim), b, c)),
         ("the step after the kick-drift",
          best_us(W.continuity_step_2d, (fl, nb, kern, walls, prm, s.domain, 0.0, st._shift_on,
-                                        st.stats), b, c),
+                                        pairs, st.stats), b, c),
          best_us(W.continuity_step, (fl, nb, kern, walls, prm, s.domain, 0.0, dim, st.stats),
                  b, c)),
-        ("kick-drift (shared)", best_us(W.kick_drift, (fl, st._x_ref, walls.planes, prm, 0.0, dim,
-                                                       st.stats), b, c), float("nan")),
+        ("kick-drift (the fast path's: packs the rows)",
+         best_us(W.kick_drift, (fl, st._x_ref, walls.planes, prm, 0.0, dim, st.stats), b, c),
+         float("nan")),
     ]
     print(f"Command: `python benchmarks/pass_timing.py --preset {a.preset} --threads {a.threads} "
           f"--blocks {b} --calls {c}`; {s.n} particles, {within} pairs within H of {listed} "

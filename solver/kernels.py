@@ -93,6 +93,18 @@ def kernel_f(kernel, r, H, c):
 
 
 @njit(cache=True, inline="always")
+def kernel_f_free(kernel, r, H, c):
+    """``kernel_f`` without the branch at r = H (0 beyond it through max(., 0)): for pair
+    loops over Verlet lists, where about 30 % of the listed pairs lie beyond H in no order a
+    branch predictor could learn."""
+    if kernel == WENDLAND:
+        t = max(1.0 - r * c[3], 0.0)
+        return c[1] * t * t * t
+    t = max(H - r, 0.0)
+    return c[1] * t * t / max(r, 1e-6 * H)
+
+
+@njit(cache=True, inline="always")
 def kernel_lap(kernel, r, H, c):
     """Laplacian weight L(r) >= 0: lap(v)_i = sum_j V_j (v_j - v_i) L(r_ij)."""
     if r >= H:

@@ -60,7 +60,7 @@ from numba import njit, prange
 from ..checks import check_choice, check_range
 from ..eos import (EOS, density_from_pressure, floored_pressure, hydrostatic_density_gradient,
                    tension_floor)
-from ..kernels import kernel_f, kernel_lap, kernel_w
+from ..kernels import kernel_f, kernel_f_free, kernel_lap, kernel_w
 from ..neighbors import colour_slabs, slab_range
 from ..walls import (GAM, LAM, N0, VISC_EPS, collide_one, plane_terms, signed_distance,
                      table_lookup, tangential_gradient_terms)
@@ -74,11 +74,20 @@ WALL_ALPHA_MIN = 0.02   # the walls' artificial viscosity is at least this (damp
 
 # the arrays the passes read and write, in storage (cell) order
 Fluid = namedtuple("Fluid", "x v rho p a drho inv_rho hyd pr2 wall_power grad gm pgrad pgm "
-                             "wall_near shift surf")
+                             "wall_near shift surf q")
+# the fast path's packed copy of what its pair loops read of a neighbour j, one 64-byte row a
+# particle (``Fluid.q``; empty elsewhere): x, v, rho, then hyd (the continuity pass) or p/rho^2
+# (the force pass), 1/rho. As separate arrays each neighbour cost five cache lines; packed,
+# the fast preset's pair loops ran 1.2x faster (docs/results.md, "The fast path's pairs within H").
+Q_X, Q_V, Q_RHO, Q_HYD, Q_PR2, Q_INV_RHO, Q_COLS = 0, 2, 4, 5, 5, 6, 8
 # the scheme's constants as the passes read them (SI units)
 Params = namedtuple("Params", "h mass rho0 g c0 gamma eos alpha nu delta wall_alpha p_min "
                               "c_R s_min lam_smin riemann_eta riemann_floor renormalised wall_pgrad "
                               "shift_k shift_cap shift_walls")
+# the fast path's pairs within the support H (``continuity_pass_2d`` fills them from the
+# Verlet lists, ``force_pass_2d`` reads them): per particle i, j[i, :n[i]] and the kernel's
+# gradient factor f[i, :n[i]] at the same positions
+Pairs = namedtuple("Pairs", "j f n")
 DISSIPATIONS = ("artificial", "riemann")
 DIFFUSION_CORRECTIONS = ("hydrostatic", "renormalised")
 WALL_PRESSURE_GRADIENTS = ("hydrostatic", "renormalised")   # WCSPH.wall_pressure_gradient
@@ -320,12 +329,14 @@ class WCSPHStep(TimeStep):
         self.fast_path = (dim == 2 and not self._summation and not renorm and not wall_pgrad
                           and self.params.riemann_eta == 0.0 and self.params.nu == 0.0)
         self._shift_on = np.empty((0,) * (2 if shifting else 1))   # force_pass_2d's switch
+        self._pairs = None          # the fast path's pairs within H (``_fast_pairs``)
         self.select_passes(self.fast_path)
         sa = sim.scheme_arrays()
         # the arrays are updated in place (never reallocated), so the tuples are built once
+        self.q = np.zeros((n if self.fast_path else 0, Q_COLS))
         self._fluid = Fluid(sa.x, sa.v, sa.rho, sa.p, self.a, self.drho, self.inv_rho,
                             self.hyd, self.pr2, self.wall_power, self.grad, self.gm,
-                            self.pgrad, self.pgm, self.wall_near, self.shift, self.surf)
+                            self.pgrad, self.pgm, self.wall_near, self.shift, self.surf, self.q)
         self._x_ref = sa.x_ref
 
     def fluid(self):
@@ -343,10 +354,22 @@ class WCSPHStep(TimeStep):
         self._close = CompiledCall(continuity_step_2d if fast else
                                    summation_step if self._summation else continuity_step)
 
+    def _fast_pairs(self):
+        """The fast path's ``Pairs``, shaped as the Verlet lists (which a rebuild may widen)."""
+        nbr = self.sim.neighbours.nbr
+        if self._pairs is None or self._pairs.j.shape != nbr.shape:
+            self._pairs = Pairs(np.zeros(nbr.shape, dtype=np.int32), np.zeros(nbr.shape),
+                                np.zeros(nbr.shape[0], dtype=np.int32))
+        return self._pairs
+
     def _force(self):
         s = self.sim
         if self._fast:
-            force_pass_2d(self._fluid, s.neighbours, s.kernel, s.walls, self.params, self._shift_on)
+            pairs = self._fast_pairs()
+            pack_2d(self._fluid, self.pr2)
+            pairs_2d(self._fluid.x, s.neighbours, s.kernel, pairs)
+            force_pass_2d(self._fluid, s.neighbours, s.kernel, s.walls, self.params, self._shift_on,
+                          pairs)
         else:
             force_pass(self._fluid, s.neighbours, s.kernel, s.walls, self.params, s.dim)
 
@@ -382,9 +405,11 @@ class WCSPHStep(TimeStep):
         disp = self._kick(fl, self._x_ref, s.walls.planes, self.params, dt, s.dim, self.stats)
         if s.lists_stale(disp):
             s.rebuild_neighbours()
+            if self._fast:      # the reorder moved the rows kick_drift packed
+                pack_2d(fl, self.hyd)
         if self._fast:
             self._close(fl, s.neighbours, s.kernel, s.walls, self.params, s.domain, dt,
-                        self._shift_on, self.stats)
+                        self._shift_on, self._fast_pairs(), self.stats)
         else:
             self._close(fl, s.neighbours, s.kernel, s.walls, self.params, s.domain, dt, s.dim,
                         self.stats)
@@ -414,6 +439,7 @@ def kick_drift(fl, x_ref, planes, prm, dt, dim, stats):
     n_hit = 0
     work = 0.0
     shift = fl.shift
+    packed = fl.q
     shifting = shift.shape[0] > 0
     sk = prm.shift_k * dt
     cap2 = prm.shift_cap * prm.shift_cap
@@ -447,6 +473,14 @@ def kick_drift(fl, x_ref, planes, prm, dt, dim, stats):
         # to 0.63 rho0 on the floor; with the approach alone, one caught at a flap's hinge
         # gained 7 %.)
         drho[i] = 2.0 * rho[i] * lam_smin * (dvn - ds / dt) if fl.p[i] >= 0.0 else 0.0
+        if packed.shape[0] > 0:          # (the fast path's packed rows, 2-D)
+            packed[i, Q_X] = x[i, 0]
+            packed[i, Q_X + 1] = x[i, 1]
+            packed[i, Q_V] = v[i, 0]
+            packed[i, Q_V + 1] = v[i, 1]
+            packed[i, Q_RHO] = rho[i]
+            packed[i, Q_HYD] = hyd[i]
+            packed[i, Q_INV_RHO] = inv_rho[i]
         n_hit += h
         work += w
         d2 = 0.0
@@ -620,12 +654,17 @@ def update_density_pressure(fl, prm, dt, dim):
     gm = fl.gm
     pgm = fl.pgm
     shift = fl.shift
+    q = fl.q
     eos, rho0, c0, gamma, p_min = prm.eos, prm.rho0, prm.c0, prm.gamma, prm.p_min
     for i in prange(rho.shape[0]):
         r = rho[i] + dt * drho[i]
         rho[i] = r
         p[i] = floored_pressure(eos, r, rho0, c0, gamma, p_min)
         prepare_forces_one(rho, p, inv_rho, pr2, a, grad, gm, dim, i, pgm, shift)
+        if q.shape[0] > 0:          # the fast path's packed rows, for its force pass
+            q[i, Q_RHO] = r
+            q[i, Q_PR2] = pr2[i]
+            q[i, Q_INV_RHO] = inv_rho[i]
 
 
 @njit(cache=True, parallel=True)
@@ -1121,18 +1160,23 @@ def summation_step(fl, nb, kern, walls, prm, dom, dt, dim, stats):
 # and the walls' terms in a loop of their own (the same formulas; their trajectories agree to
 # round-off, tests/unit/test_forces.py): the fast preset's solver step runs ~1.5x faster
 # (docs/results.md, "The 2-D fast path"). (Specialising the general passes by argument type
-# instead compiled them once per combination of options, 60-70 s each.)
+# instead compiled them once per combination of options, 60-70 s each.) Two changes of the
+# data on top (docs/results.md, "The fast path's pairs within H"): the continuity pass
+# leaves the pairs within H with their kernel factors (``Pairs``), so the force pass, at the
+# same positions, neither tests distances nor evaluates the kernel again; and both read a
+# neighbour's values from one packed row (``Fluid.q``) instead of five arrays.
 @njit(cache=True, parallel=True, fastmath=FASTMATH)
-def continuity_pass_2d(fl, nb, kern, walls, prm):
+def continuity_pass_2d(fl, nb, kern, walls, prm, pairs):
     """``continuity_pass`` for the fast path (2-D, hydrostatic delta correction; at delta 0
-    its term adds exact zeros)."""
+    its term adds exact zeros). Leaves the pairs within H and their kernel factors in
+    ``pairs`` for the force pass, which sees the same positions (the Verlet lists' other
+    ~30 % lie in the skin). Reads the neighbours from the packed rows ``fl.q`` (``Q_*``)."""
     x = fl.x
     v = fl.v
     rho = fl.rho
     p = fl.p
-    inv_rho = fl.inv_rho
     drho_out = fl.drho
-    hyd = fl.hyd
+    q = fl.q
     nbr = nb.nbr
     nnbr = nb.nnbr
     slab = nb.slab
@@ -1143,34 +1187,42 @@ def continuity_pass_2d(fl, nb, kern, walls, prm):
     m = prm.mass
     g = prm.g
     dcoef = prm.delta * prm.h * prm.c0 * 2.0 * m
+    pj = pairs.j
+    pf = pairs.f
+    pn = pairs.n
     for colour in range(2):
         for k in prange(colour_slabs(slab, colour)):
             lo, hi = slab_range(slab, colour, k)
             for i in range(lo, hi):
                 dr = 0.0
-                rhoi = rho[i]
-                hydi = hyd[i]
-                iri = inv_rho[i]
-                xi0 = x[i, 0]
-                xi1 = x[i, 1]
-                vi0 = v[i, 0]
-                vi1 = v[i, 1]
+                xi0 = q[i, Q_X]
+                xi1 = q[i, Q_X + 1]
+                vi0 = q[i, Q_V]
+                vi1 = q[i, Q_V + 1]
+                rhoi = q[i, Q_RHO]
+                hydi = q[i, Q_HYD]
+                iri = q[i, Q_INV_RHO]
+                c = 0
                 for jj in range(nnbr[i]):
                     j = nbr[i, jj]
-                    r0 = xi0 - x[j, 0]
-                    r1 = xi1 - x[j, 1]
+                    r0 = xi0 - q[j, Q_X]
+                    r1 = xi1 - q[j, Q_X + 1]
                     rr = r0 * r0 + r1 * r1
-                    if rr >= H2:
-                        continue
-                    f = kernel_f(kind, math.sqrt(rr), H, kc)       # grad_i W = -f r_ij
-                    cont = m * f * ((vi0 - v[j, 0]) * r0 + (vi1 - v[j, 1]) * r1)
+                    f = kernel_f_free(kind, math.sqrt(rr), H, kc)       # grad_i W = -f r_ij
+                    # (branch-free: the listed pairs beyond H come in no order a branch
+                    # predictor could learn; there f = 0 and the terms add zeros)
+                    pj[i, c] = j
+                    pf[i, c] = f
+                    c += rr < H2
+                    cont = m * f * ((vi0 - q[j, Q_V]) * r0 + (vi1 - q[j, Q_V + 1]) * r1)
                     dj = -cont
                     dr -= cont
                     # less the hydrostatic difference between their heights
-                    diff = rho[j] - rhoi - 0.5 * (hydi + hyd[j]) * r1
-                    dr += dcoef * diff * f * inv_rho[j]
+                    diff = q[j, Q_RHO] - rhoi - 0.5 * (hydi + q[j, Q_HYD]) * r1
+                    dr += dcoef * diff * f * q[j, Q_INV_RHO]
                     dj -= dcoef * diff * f * iri
                     drho_out[j] += dj
+                pn[i] = c
                 drho_out[i] += dr
     # the walls' terms in a loop of their own: inlined, they made a bare pair loop 1.36x slower
     for i in prange(x.shape[0]):
@@ -1179,29 +1231,79 @@ def continuity_pass_2d(fl, nb, kern, walls, prm):
         drho_out[i] += w_dr
 
 
+@njit(cache=True, parallel=True)
+def pack_2d(fl, col5):
+    """The fast path's packed rows (``Fluid.q``) from the arrays, with ``col5`` (hyd or pr2)
+    in column Q_HYD = Q_PR2."""
+    q = fl.q
+    x = fl.x
+    v = fl.v
+    rho = fl.rho
+    inv_rho = fl.inv_rho
+    for i in prange(q.shape[0]):
+        q[i, Q_X] = x[i, 0]
+        q[i, Q_X + 1] = x[i, 1]
+        q[i, Q_V] = v[i, 0]
+        q[i, Q_V + 1] = v[i, 1]
+        q[i, Q_RHO] = rho[i]
+        q[i, Q_HYD] = col5[i]
+        q[i, Q_INV_RHO] = inv_rho[i]
+
+
 @njit(cache=True, parallel=True, fastmath=FASTMATH)
-def force_pass_2d(fl, nb, kern, walls, prm, shift_on):
+def pairs_2d(x, nb, kern, pairs):
+    """The pairs within H and their kernel factors, as ``continuity_pass_2d`` leaves them
+    (for a force pass without a continuity pass before it: ``WCSPHStep.evaluate``)."""
+    nbr = nb.nbr
+    nnbr = nb.nnbr
+    kind = kern.kind
+    kc = kern.c
+    H = kern.H
+    H2 = H * H
+    pj = pairs.j
+    pf = pairs.f
+    pn = pairs.n
+    for i in prange(x.shape[0]):
+        c = 0
+        for jj in range(nnbr[i]):
+            j = nbr[i, jj]
+            r0 = x[i, 0] - x[j, 0]
+            r1 = x[i, 1] - x[j, 1]
+            rr = r0 * r0 + r1 * r1
+            if rr >= H2:
+                continue
+            pj[i, c] = j
+            pf[i, c] = kernel_f(kind, math.sqrt(rr), H, kc)
+            c += 1
+        pn[i] = c
+
+
+@njit(cache=True, parallel=True, fastmath=FASTMATH)
+def force_pass_2d(fl, nb, kern, walls, prm, shift_on, pairs):
     """``force_pass`` for the fast path (2-D, artificial viscosity; particle shifting's sums
     where it is on: ``shift_on``, a zero-size array of rank 2 (on) or 1 (off), so that each
     compiles apart -- as a run-time branch the shifting sums made the fast preset's force pass
-    1.2x slower)."""
+    1.2x slower), over the pairs within H that ``continuity_pass_2d`` (or ``pairs_2d``) left
+    in ``pairs``: no distance test, no kernel gradient to evaluate again (``nb`` gives the
+    slabs). Reads the neighbours from the packed rows ``fl.q`` (``Q_*``)."""
     x = fl.x
     v = fl.v
     rho = fl.rho
     p = fl.p
     inv_rho = fl.inv_rho
+    q = fl.q
     pr2 = fl.pr2
     a_out = fl.a
     wall_power = fl.wall_power
     shift = fl.shift
     surf = fl.surf
-    nbr = nb.nbr
-    nnbr = nb.nnbr
+    pj = pairs.j
+    pf = pairs.f
+    pn = pairs.n
     slab = nb.slab
     kind = kern.kind
     kc = kern.c
     H = kern.H
-    H2 = H * H
     hs = prm.h
     eps = VISC_EPS * hs * hs
     m = prm.mass
@@ -1215,37 +1317,35 @@ def force_pass_2d(fl, nb, kern, walls, prm, shift_on):
             for i in range(lo, hi):
                 ax = 0.0
                 ay = 0.0
-                rhoi = rho[i]
-                pi_r2 = pr2[i]
-                xi0 = x[i, 0]
-                xi1 = x[i, 1]
-                vi0 = v[i, 0]
-                vi1 = v[i, 1]
-                vol_i = m * inv_rho[i]
+                xi0 = q[i, Q_X]
+                xi1 = q[i, Q_X + 1]
+                vi0 = q[i, Q_V]
+                vi1 = q[i, Q_V + 1]
+                rhoi = q[i, Q_RHO]
+                pi_r2 = q[i, Q_PR2]
+                vol_i = m * q[i, Q_INV_RHO]
                 sh0 = 0.0
                 sh1 = 0.0
                 shc = 0.0
                 shb = 0.0
                 surf_i = surf[i] if shifting else 1.0
-                for jj in range(nnbr[i]):
-                    j = nbr[i, jj]
-                    r0 = xi0 - x[j, 0]
-                    r1 = xi1 - x[j, 1]
+                for jj in range(pn[i]):
+                    j = pj[i, jj]
+                    f = pf[i, jj]                      # grad_i W = -f r_ij
+                    r0 = xi0 - q[j, Q_X]
+                    r1 = xi1 - q[j, Q_X + 1]
                     rr = r0 * r0 + r1 * r1
-                    if rr >= H2:
-                        continue
-                    r = math.sqrt(rr)
-                    f = kernel_f(kind, r, H, kc)       # grad_i W = -f r_ij
-                    vr = (vi0 - v[j, 0]) * r0 + (vi1 - v[j, 1]) * r1
-                    coef = pi_r2 + pr2[j] - av * min(vr, 0.0) / ((rr + eps) * (rhoi + rho[j]))
+                    vr = (vi0 - q[j, Q_V]) * r0 + (vi1 - q[j, Q_V + 1]) * r1
+                    coef = (pi_r2 + q[j, Q_PR2]
+                            - av * min(vr, 0.0) / ((rr + eps) * (rhoi + q[j, Q_RHO])))
                     sc = m * coef * f
                     ax += sc * r0
                     ay += sc * r1
                     a_out[j, 0] -= sc * r0
                     a_out[j, 1] -= sc * r1
                     if shifting:
-                        w = kernel_w(kind, r, H, kc)
-                        vj = m * inv_rho[j]
+                        w = kernel_w(kind, math.sqrt(rr), H, kc)
+                        vj = m * q[j, Q_INV_RHO]
                         sh0 -= vj * f * r0
                         sh1 -= vj * f * r1
                         shc += vj * w
@@ -1278,12 +1378,12 @@ def force_pass_2d(fl, nb, kern, walls, prm, shift_on):
 
 
 @njit(cache=True)
-def continuity_step_2d(fl, nb, kern, walls, prm, dom, dt, shift_on, stats):
+def continuity_step_2d(fl, nb, kern, walls, prm, dom, dt, shift_on, pairs, stats):
     """``continuity_step`` on the 2-D fast passes."""
-    continuity_pass_2d(fl, nb, kern, walls, prm)
+    continuity_pass_2d(fl, nb, kern, walls, prm, pairs)
     update_density_pressure(fl, prm, dt, 2)
-    force_pass_2d(fl, nb, kern, walls, prm, shift_on)
+    force_pass_2d(fl, nb, kern, walls, prm, shift_on, pairs)
     kick_absorb_check(fl, dom, prm.mass, dt, 2, stats)
 
 
-__all__ = ["WCSPH", "WCSPHStep", "Fluid", "Params", "N_STATS"]
+__all__ = ["WCSPH", "WCSPHStep", "Fluid", "Params", "Pairs", "N_STATS"]

@@ -71,13 +71,20 @@ def test_free_blob_feels_only_gravity():
      "shifting_walls": "taper"}])                                                  # waves preset
 def test_fast_passes_match_the_general_ones(scheme):
     """The 2-D fast passes (``WCSPHStep.fast_path``) are the general passes with the options
-    that are off removed: a flap wave machine's state after 300 steps (0.7 s) agrees to round-off."""
+    that are off removed: a flap wave machine's state after 300 steps (0.7 s) agrees to round-off.
+    Its lists are first rebuilt from too few columns, so that the fast path's pairs within H
+    (``wcsph.Pairs``) must follow the lists as they grow."""
     runs = []
     for fast in (True, False):
         sim = Simulation(scenes.wave_machine(dx=0.03, paddle="flap", scheme=scheme))
         assert sim.scheme.fast_path
         sim.scheme.select_passes(fast)
         sim.scheme.evaluate()       # (the constructor's evaluation ran on the fast passes)
+        sim._nbr = np.zeros((sim.n, 2), dtype=np.int32)
+        sim._set_neighbours()
+        sim.rebuild_neighbours()    # overflows, and grows the lists to fit
+        assert sim.neighbours.nbr.shape[1] > 2
+        sim.scheme.evaluate()
         for _ in range(300):
             sim.step()
         runs.append(sim.state)
