@@ -60,9 +60,10 @@ def main(argv=None):
     s = env.unwrapped.sim
     st = s.scheme
     if not st.fast_path:
-        raise SystemExit(f"preset {a.preset!r} does not take the 2-D fast path")
+        raise SystemExit(f"preset {a.preset!r} does not take the fast path")
     fl, prm, nb, kern, walls, dim = st.fluid(), st.params, s.neighbours, s.kernel, s.walls, s.dim
     pairs = st._fast_pairs()
+    on = st._dim_on
     listed = int(nb.nnbr.sum())
     within = 0
     for i in range(s.n):
@@ -70,14 +71,15 @@ def main(argv=None):
         within += int((((fl.x[i] - fl.x[js]) ** 2).sum(axis=1) < kern.H ** 2).sum())
     b, c = a.blocks, a.calls
     rows = [
-        ("continuity pass", best_us(W.continuity_pass_2d, (fl, nb, kern, walls, prm, pairs), b, c),
+        ("continuity pass", best_us(W.continuity_pass_fast, (fl, nb, kern, walls, prm, pairs, on),
+                                    b, c),
          best_us(W.continuity_pass, (fl, nb, kern, walls, prm, dim), b, c)),
-        ("force pass", best_us(W.force_pass_2d, (fl, nb, kern, walls, prm, st._shift_on, pairs),
-                               b, c),
+        ("force pass",
+         best_us(W.force_pass_fast, (fl, nb, kern, walls, prm, st._shift_on, pairs, on), b, c),
          best_us(W.force_pass, (fl, nb, kern, walls, prm, dim), b, c)),
         ("the step after the kick-drift",
-         best_us(W.continuity_step_2d, (fl, nb, kern, walls, prm, s.domain, 0.0, st._shift_on,
-                                        pairs, st.stats), b, c),
+         best_us(W.continuity_step_fast, (fl, nb, kern, walls, prm, s.domain, 0.0, st._shift_on,
+                                          on, pairs, st.stats), b, c),
          best_us(W.continuity_step, (fl, nb, kern, walls, prm, s.domain, 0.0, dim, st.stats),
                  b, c)),
         ("kick-drift (the fast path's: packs the rows)",

@@ -9,7 +9,10 @@ the free surface's mean level against the still water's (volume kept) and the wa
 harmonic wave height at mid-tank (H at the gauge, so a cheaper setting that damps the wave
 shows it).
 
-    python benchmarks/wave_machine_3d.py [--threads 1 2] [--repeats 2] [--name wave_machine_3d]
+    python benchmarks/wave_machine_3d.py [--threads 1 2] [--repeats 2] [--only "fast preset"]
+                                         [--name wave_machine_3d]
+
+(``--only``: the cases whose names contain one of the given strings.)
 
 Writes ``benchmarks/results/<name>.md``.
 """
@@ -72,13 +75,19 @@ def main(argv=None):
     p.add_argument("--threads", type=int, nargs="+", default=[1, 2])
     p.add_argument("--repeats", type=int, default=2)
     p.add_argument("--name", default="wave_machine_3d")
+    p.add_argument("--only", nargs="+", default=None,
+                   help="run only the cases whose names contain one of these strings")
     a = p.parse_args(argv)
+    cases = {k: v for k, v in CASES.items() if a.only is None or any(o in k for o in a.only)}
+    if not cases:
+        raise SystemExit(f"--only {a.only} matches none of {list(CASES)}")
+    only = " --only " + " ".join(repr(o) for o in a.only) if a.only else ""
     lines = [f"`python benchmarks/wave_machine_3d.py --threads {' '.join(map(str, a.threads))} "
-             f"--repeats {a.repeats}`; best of {a.repeats} fresh processes, compile excluded.", "",
+             f"--repeats {a.repeats}{only}`; best of {a.repeats} fresh processes, compile excluded.", "",
              "| scheme | threads | particles | steps | wall s (6 s simulated) | density error | "
              "mean level (mm) | H at mid-tank, last 3 periods (mm) |",
              "|---|---|---|---|---|---|---|---|"]
-    for name, spec in CASES.items():
+    for name, spec in cases.items():
         for th in a.threads:
             runs = [one_run(spec, th) for _ in range(a.repeats)]
             best = min(runs, key=lambda r: r["wall_s"])

@@ -75,17 +75,19 @@ WALL_ALPHA_MIN = 0.02   # the walls' artificial viscosity is at least this (damp
 # the arrays the passes read and write, in storage (cell) order
 Fluid = namedtuple("Fluid", "x v rho p a drho inv_rho hyd pr2 wall_power grad gm pgrad pgm "
                              "wall_near shift surf q")
-# the fast path's packed copy of what its pair loops read of a neighbour j, one 64-byte row a
-# particle (``Fluid.q``; empty elsewhere): x, v, rho, then hyd (the continuity pass) or p/rho^2
-# (the force pass), 1/rho. As separate arrays each neighbour cost five cache lines; packed,
-# the fast preset's pair loops ran 1.2x faster (docs/results.md, "The fast path's pairs within H").
-Q_X, Q_V, Q_RHO, Q_HYD, Q_PR2, Q_INV_RHO, Q_COLS = 0, 2, 4, 5, 5, 6, 8
+# the fast path's packed copy of what its pair loops read of a neighbour j, one row a particle
+# (``Fluid.q``; empty elsewhere): x (dim), v (dim), rho, then hyd (the continuity pass) or
+# p/rho^2 (the force pass), 1/rho -- 64 bytes in 2-D. As separate arrays each neighbour cost
+# five cache lines; packed, the fast preset's pair loops ran 1.2x faster (docs/results.md, "The
+# fast path's pairs within H"). Columns: x at 0, v at dim, rho, hyd or pr2 and 1/rho at 2 dim,
+# 2 dim + 1, 2 dim + 2 (``pack_row``).
+Q_COLS = {2: 8, 3: 12}
 # the scheme's constants as the passes read them (SI units)
 Params = namedtuple("Params", "h mass rho0 g c0 gamma eos alpha nu delta wall_alpha p_min "
                               "c_R s_min lam_smin riemann_eta riemann_floor renormalised wall_pgrad "
                               "shift_k shift_cap shift_walls")
-# the fast path's pairs within the support H (``continuity_pass_2d`` fills them from the
-# Verlet lists, ``force_pass_2d`` reads them): per particle i, j[i, :n[i]] and the kernel's
+# the fast path's pairs within the support H (``continuity_pass_fast`` fills them from the
+# Verlet lists, ``force_pass_fast`` reads them): per particle i, j[i, :n[i]] and the kernel's
 # gradient factor f[i, :n[i]] at the same positions
 Pairs = namedtuple("Pairs", "j f n")
 DISSIPATIONS = ("artificial", "riemann")
@@ -324,16 +326,18 @@ class WCSPHStep(TimeStep):
         self.speed_limit_reason = (f"exceeds the sound speed c0={self.c0:.3g} m/s (the weakly "
                                    f"compressible model broke down)")
         self._kick = CompiledCall(kick_drift)
-        # the presets' configuration takes the 2-D fast passes (same formulas; "the 2-D fast
-        # path" below); every other the general ones
-        self.fast_path = (dim == 2 and not self._summation and not renorm and not wall_pgrad
+        # the presets' configuration takes the fast passes (same formulas; "the 2-D fast
+        # path" below, and its 3-D twin); every other the general ones
+        self.fast_path = (not self._summation and not renorm and not wall_pgrad
                           and self.params.riemann_eta == 0.0 and self.params.nu == 0.0)
-        self._shift_on = np.empty((0,) * (2 if shifting else 1))   # force_pass_2d's switch
+        # the fast passes' compile-time switches (zero-size arrays whose rank is the switch)
+        self._shift_on = np.empty((0,) * (2 if shifting else 1))
+        self._dim_on = np.empty((0,) * dim)
         self._pairs = None          # the fast path's pairs within H (``_fast_pairs``)
         self.select_passes(self.fast_path)
         sa = sim.scheme_arrays()
         # the arrays are updated in place (never reallocated), so the tuples are built once
-        self.q = np.zeros((n if self.fast_path else 0, Q_COLS))
+        self.q = np.zeros((n if self.fast_path else 0, Q_COLS[dim]))
         self._fluid = Fluid(sa.x, sa.v, sa.rho, sa.p, self.a, self.drho, self.inv_rho,
                             self.hyd, self.pr2, self.wall_power, self.grad, self.gm,
                             self.pgrad, self.pgm, self.wall_near, self.shift, self.surf, self.q)
@@ -344,14 +348,14 @@ class WCSPHStep(TimeStep):
         return self._fluid
 
     def select_passes(self, fast):
-        """Use the 2-D fast passes (``fast``; only where ``fast_path`` allows them) or the
-        general ones. The two agree to round-off; the tests compare them."""
+        """Use the fast passes (``fast``; only where ``fast_path`` allows them) or the general
+        ones. The two agree to round-off; the tests compare them."""
         if fast and not self.fast_path:
-            raise ValueError("fast passes need a 2-D continuity-density scheme with artificial "
+            raise ValueError("fast passes need a continuity-density scheme with artificial "
                              "viscosity, the hydrostatic delta correction, no laminar viscosity "
                              "and the hydrostatic wall pressure gradient")
         self._fast = fast
-        self._close = CompiledCall(continuity_step_2d if fast else
+        self._close = CompiledCall(continuity_step_fast if fast else
                                    summation_step if self._summation else continuity_step)
 
     def _fast_pairs(self):
@@ -366,10 +370,10 @@ class WCSPHStep(TimeStep):
         s = self.sim
         if self._fast:
             pairs = self._fast_pairs()
-            pack_2d(self._fluid, self.pr2)
-            pairs_2d(self._fluid.x, s.neighbours, s.kernel, pairs)
-            force_pass_2d(self._fluid, s.neighbours, s.kernel, s.walls, self.params, self._shift_on,
-                          pairs)
+            pack_rows(self._fluid, self.pr2, s.dim)
+            pairs_within(self._fluid.x, s.neighbours, s.kernel, pairs, s.dim)
+            force_pass_fast(self._fluid, s.neighbours, s.kernel, s.walls, self.params,
+                            self._shift_on, pairs, self._dim_on)
         else:
             force_pass(self._fluid, s.neighbours, s.kernel, s.walls, self.params, s.dim)
 
@@ -406,10 +410,10 @@ class WCSPHStep(TimeStep):
         if s.lists_stale(disp):
             s.rebuild_neighbours()
             if self._fast:      # the reorder moved the rows kick_drift packed
-                pack_2d(fl, self.hyd)
+                pack_rows(fl, self.hyd, s.dim)
         if self._fast:
             self._close(fl, s.neighbours, s.kernel, s.walls, self.params, s.domain, dt,
-                        self._shift_on, self._fast_pairs(), self.stats)
+                        self._shift_on, self._dim_on, self._fast_pairs(), self.stats)
         else:
             self._close(fl, s.neighbours, s.kernel, s.walls, self.params, s.domain, dt, s.dim,
                         self.stats)
@@ -473,14 +477,8 @@ def kick_drift(fl, x_ref, planes, prm, dt, dim, stats):
         # to 0.63 rho0 on the floor; with the approach alone, one caught at a flap's hinge
         # gained 7 %.)
         drho[i] = 2.0 * rho[i] * lam_smin * (dvn - ds / dt) if fl.p[i] >= 0.0 else 0.0
-        if packed.shape[0] > 0:          # (the fast path's packed rows, 2-D)
-            packed[i, Q_X] = x[i, 0]
-            packed[i, Q_X + 1] = x[i, 1]
-            packed[i, Q_V] = v[i, 0]
-            packed[i, Q_V + 1] = v[i, 1]
-            packed[i, Q_RHO] = rho[i]
-            packed[i, Q_HYD] = hyd[i]
-            packed[i, Q_INV_RHO] = inv_rho[i]
+        if packed.shape[0] > 0:          # (the fast path's packed rows)
+            pack_row(packed, x, v, rho, hyd, inv_rho, dim, i)
         n_hit += h
         work += w
         d2 = 0.0
@@ -662,9 +660,9 @@ def update_density_pressure(fl, prm, dt, dim):
         p[i] = floored_pressure(eos, r, rho0, c0, gamma, p_min)
         prepare_forces_one(rho, p, inv_rho, pr2, a, grad, gm, dim, i, pgm, shift)
         if q.shape[0] > 0:          # the fast path's packed rows, for its force pass
-            q[i, Q_RHO] = r
-            q[i, Q_PR2] = pr2[i]
-            q[i, Q_INV_RHO] = inv_rho[i]
+            q[i, 2 * dim] = r
+            q[i, 2 * dim + 1] = pr2[i]
+            q[i, 2 * dim + 2] = inv_rho[i]
 
 
 @njit(cache=True, parallel=True)
@@ -1150,27 +1148,29 @@ def summation_step(fl, nb, kern, walls, prm, dom, dt, dim, stats):
     kick_absorb_check(fl, dom, prm.mass, dt, dim, stats)
 
 
-# ------------------------------------------------------------------------ the 2-D fast path
-# The presets' configuration -- 2-D, continuity density, artificial viscosity, the hydrostatic
+# ------------------------------------------------------------------------ the fast path
+# The presets' configuration -- continuity density, artificial viscosity, the hydrostatic
 # delta correction, no laminar viscosity, the walls' hydrostatic pressure gradient, with or
 # without shifting -- has pair loops of its own. The general passes read their options at run
 # time, and Numba compiles each prange body as a function of its own, to which those options
 # are run-time arguments: every optional term's branches, sums and scatters (and the 3-D
-# components) stay live in its pair loop. These loops are the general ones with those removed
-# and the walls' terms in a loop of their own (the same formulas; their trajectories agree to
-# round-off, tests/unit/test_forces.py): the fast preset's solver step runs ~1.5x faster
-# (docs/results.md, "The 2-D fast path"). (Specialising the general passes by argument type
-# instead compiled them once per combination of options, 60-70 s each.) Two changes of the
-# data on top (docs/results.md, "The fast path's pairs within H"): the continuity pass
-# leaves the pairs within H with their kernel factors (``Pairs``), so the force pass, at the
-# same positions, neither tests distances nor evaluates the kernel again; and both read a
-# neighbour's values from one packed row (``Fluid.q``) instead of five arrays.
+# components) stay live in its pair loop. These loops are the general ones with those removed,
+# the dimension and shifting compile-time switches, and the walls' terms in a loop of their
+# own (the same formulas; their trajectories agree to round-off, tests/unit/test_forces.py):
+# the fast preset's 2-D solver step ran ~1.5x faster (docs/results.md, "The 2-D fast path").
+# (Specialising the general passes by argument type instead compiled them once per
+# combination of options, 60-70 s each.) Two changes of the data on top (docs/results.md,
+# "The fast path's pairs within H"): the continuity pass leaves the pairs within H with their
+# kernel factors (``Pairs``), so the force pass, at the same positions, neither tests
+# distances nor evaluates the kernel again; and both read a neighbour's values from one packed
+# row (``Fluid.q``) instead of five arrays.
 @njit(cache=True, parallel=True, fastmath=FASTMATH)
-def continuity_pass_2d(fl, nb, kern, walls, prm, pairs):
-    """``continuity_pass`` for the fast path (2-D, hydrostatic delta correction; at delta 0
-    its term adds exact zeros). Leaves the pairs within H and their kernel factors in
-    ``pairs`` for the force pass, which sees the same positions (the Verlet lists' other
-    ~30 % lie in the skin). Reads the neighbours from the packed rows ``fl.q`` (``Q_*``)."""
+def continuity_pass_fast(fl, nb, kern, walls, prm, pairs, dim_on):
+    """``continuity_pass`` for the fast path (hydrostatic delta correction; at delta 0 its
+    term adds exact zeros), in ``dim_on.ndim`` dimensions (a zero-size array: each dimension
+    compiles apart, its third components gone in 2-D). Leaves the pairs within H and their
+    kernel factors in ``pairs`` for the force pass, which sees the same positions (the Verlet
+    lists' other ~30 % lie in the skin). Reads the neighbours from the packed rows ``fl.q``."""
     x = fl.x
     v = fl.v
     rho = fl.rho
@@ -1192,67 +1192,81 @@ def continuity_pass_2d(fl, nb, kern, walls, prm, pairs):
     pn = pairs.n
     for colour in range(2):
         for k in prange(colour_slabs(slab, colour)):
+            D = dim_on.ndim                 # (read in the body: see force_pass_fast)
             lo, hi = slab_range(slab, colour, k)
             for i in range(lo, hi):
                 dr = 0.0
-                xi0 = q[i, Q_X]
-                xi1 = q[i, Q_X + 1]
-                vi0 = q[i, Q_V]
-                vi1 = q[i, Q_V + 1]
-                rhoi = q[i, Q_RHO]
-                hydi = q[i, Q_HYD]
-                iri = q[i, Q_INV_RHO]
+                xi0 = q[i, 0]
+                xi1 = q[i, 1]
+                xi2 = q[i, 2] if D == 3 else 0.0
+                vi0 = q[i, D]
+                vi1 = q[i, D + 1]
+                vi2 = q[i, D + 2] if D == 3 else 0.0
+                rhoi = q[i, 2 * D]
+                hydi = q[i, 2 * D + 1]
+                iri = q[i, 2 * D + 2]
                 c = 0
                 for jj in range(nnbr[i]):
                     j = nbr[i, jj]
-                    r0 = xi0 - q[j, Q_X]
-                    r1 = xi1 - q[j, Q_X + 1]
-                    rr = r0 * r0 + r1 * r1
+                    r0 = xi0 - q[j, 0]
+                    r1 = xi1 - q[j, 1]
+                    r2 = xi2 - q[j, 2] if D == 3 else 0.0
+                    rr = r0 * r0 + r1 * r1 + r2 * r2
                     f = kernel_f_free(kind, math.sqrt(rr), H, kc)       # grad_i W = -f r_ij
                     # (branch-free: the listed pairs beyond H come in no order a branch
                     # predictor could learn; there f = 0 and the terms add zeros)
                     pj[i, c] = j
                     pf[i, c] = f
                     c += rr < H2
-                    cont = m * f * ((vi0 - q[j, Q_V]) * r0 + (vi1 - q[j, Q_V + 1]) * r1)
+                    vr = (vi0 - q[j, D]) * r0 + (vi1 - q[j, D + 1]) * r1
+                    if D == 3:
+                        vr += (vi2 - q[j, D + 2]) * r2
+                    cont = m * f * vr
                     dj = -cont
                     dr -= cont
                     # less the hydrostatic difference between their heights
-                    diff = q[j, Q_RHO] - rhoi - 0.5 * (hydi + q[j, Q_HYD]) * r1
-                    dr += dcoef * diff * f * q[j, Q_INV_RHO]
+                    rz = r2 if D == 3 else r1
+                    diff = q[j, 2 * D] - rhoi - 0.5 * (hydi + q[j, 2 * D + 1]) * rz
+                    dr += dcoef * diff * f * q[j, 2 * D + 2]
                     dj -= dcoef * diff * f * iri
                     drho_out[j] += dj
                 pn[i] = c
                 drho_out[i] += dr
     # the walls' terms in a loop of their own: inlined, they made a bare pair loop 1.36x slower
     for i in prange(x.shape[0]):
-        w_dr, _, _, _, _, _ = plane_terms(walls, kern, x[i], v[i, 0], v[i, 1], 0.0, rho[i], 0.0,
-                                          p[i], g, 0.0, 2)
+        D = dim_on.ndim
+        vz = v[i, 2] if D == 3 else 0.0
+        w_dr, _, _, _, _, _ = plane_terms(walls, kern, x[i], v[i, 0], v[i, 1], vz, rho[i], 0.0,
+                                          p[i], g, 0.0, D)
         drho_out[i] += w_dr
 
 
+@njit(cache=True, inline="always")
+def pack_row(q, x, v, rho, col, inv_rho, dim, i):
+    """Particle i's packed row (``Fluid.q``), with ``col`` (hyd or pr2) after rho."""
+    for d in range(dim):
+        q[i, d] = x[i, d]
+        q[i, dim + d] = v[i, d]
+    q[i, 2 * dim] = rho[i]
+    q[i, 2 * dim + 1] = col[i]
+    q[i, 2 * dim + 2] = inv_rho[i]
+
+
 @njit(cache=True, parallel=True)
-def pack_2d(fl, col5):
-    """The fast path's packed rows (``Fluid.q``) from the arrays, with ``col5`` (hyd or pr2)
-    in column Q_HYD = Q_PR2."""
+def pack_rows(fl, col, dim):
+    """The fast path's packed rows (``Fluid.q``) from the arrays, with ``col`` (hyd or pr2)."""
     q = fl.q
     x = fl.x
     v = fl.v
     rho = fl.rho
     inv_rho = fl.inv_rho
     for i in prange(q.shape[0]):
-        q[i, Q_X] = x[i, 0]
-        q[i, Q_X + 1] = x[i, 1]
-        q[i, Q_V] = v[i, 0]
-        q[i, Q_V + 1] = v[i, 1]
-        q[i, Q_RHO] = rho[i]
-        q[i, Q_HYD] = col5[i]
-        q[i, Q_INV_RHO] = inv_rho[i]
+        pack_row(q, x, v, rho, col, inv_rho, dim, i)
 
 
 @njit(cache=True, parallel=True, fastmath=FASTMATH)
-def pairs_2d(x, nb, kern, pairs):
-    """The pairs within H and their kernel factors, as ``continuity_pass_2d`` leaves them
+def pairs_within(x, nb, kern, pairs, dim):
+    """The pairs within H and their kernel factors, as ``continuity_pass_fast`` leaves them
     (for a force pass without a continuity pass before it: ``WCSPHStep.evaluate``)."""
     nbr = nb.nbr
     nnbr = nb.nnbr
@@ -1267,9 +1281,10 @@ def pairs_2d(x, nb, kern, pairs):
         c = 0
         for jj in range(nnbr[i]):
             j = nbr[i, jj]
-            r0 = x[i, 0] - x[j, 0]
-            r1 = x[i, 1] - x[j, 1]
-            rr = r0 * r0 + r1 * r1
+            rr = 0.0
+            for d in range(dim):
+                t = x[i, d] - x[j, d]
+                rr += t * t
             if rr >= H2:
                 continue
             pj[i, c] = j
@@ -1279,13 +1294,14 @@ def pairs_2d(x, nb, kern, pairs):
 
 
 @njit(cache=True, parallel=True, fastmath=FASTMATH)
-def force_pass_2d(fl, nb, kern, walls, prm, shift_on, pairs):
-    """``force_pass`` for the fast path (2-D, artificial viscosity; particle shifting's sums
-    where it is on: ``shift_on``, a zero-size array of rank 2 (on) or 1 (off), so that each
-    compiles apart -- as a run-time branch the shifting sums made the fast preset's force pass
-    1.2x slower), over the pairs within H that ``continuity_pass_2d`` (or ``pairs_2d``) left
+def force_pass_fast(fl, nb, kern, walls, prm, shift_on, pairs, dim_on):
+    """``force_pass`` for the fast path (artificial viscosity; particle shifting's sums where
+    it is on), over the pairs within H that ``continuity_pass_fast`` (or ``pairs_within``) left
     in ``pairs``: no distance test, no kernel gradient to evaluate again (``nb`` gives the
-    slabs). Reads the neighbours from the packed rows ``fl.q`` (``Q_*``)."""
+    slabs). ``shift_on`` and ``dim_on`` are zero-size arrays whose rank is the switch
+    (``shift_on``: 2 on, 1 off; ``dim_on``: the dimension), read inside the ``prange`` bodies so
+    that each combination compiles apart -- as a run-time branch the shifting sums made the
+    fast preset's force pass 1.2x slower. Reads the neighbours from the packed rows ``fl.q``."""
     x = fl.x
     v = fl.v
     rho = fl.rho
@@ -1313,77 +1329,102 @@ def force_pass_2d(fl, nb, kern, walls, prm, shift_on, pairs):
     for colour in range(2):
         for k in prange(colour_slabs(slab, colour)):
             shifting = shift_on.ndim == 2      # (read in the body: see above)
+            D = dim_on.ndim
             lo, hi = slab_range(slab, colour, k)
             for i in range(lo, hi):
                 ax = 0.0
                 ay = 0.0
-                xi0 = q[i, Q_X]
-                xi1 = q[i, Q_X + 1]
-                vi0 = q[i, Q_V]
-                vi1 = q[i, Q_V + 1]
-                rhoi = q[i, Q_RHO]
-                pi_r2 = q[i, Q_PR2]
-                vol_i = m * q[i, Q_INV_RHO]
+                az = 0.0
+                xi0 = q[i, 0]
+                xi1 = q[i, 1]
+                xi2 = q[i, 2] if D == 3 else 0.0
+                vi0 = q[i, D]
+                vi1 = q[i, D + 1]
+                vi2 = q[i, D + 2] if D == 3 else 0.0
+                rhoi = q[i, 2 * D]
+                pi_r2 = q[i, 2 * D + 1]
+                vol_i = m * q[i, 2 * D + 2]
                 sh0 = 0.0
                 sh1 = 0.0
+                sh2 = 0.0
                 shc = 0.0
                 shb = 0.0
                 surf_i = surf[i] if shifting else 1.0
                 for jj in range(pn[i]):
                     j = pj[i, jj]
                     f = pf[i, jj]                      # grad_i W = -f r_ij
-                    r0 = xi0 - q[j, Q_X]
-                    r1 = xi1 - q[j, Q_X + 1]
-                    rr = r0 * r0 + r1 * r1
-                    vr = (vi0 - q[j, Q_V]) * r0 + (vi1 - q[j, Q_V + 1]) * r1
-                    coef = (pi_r2 + q[j, Q_PR2]
-                            - av * min(vr, 0.0) / ((rr + eps) * (rhoi + q[j, Q_RHO])))
+                    r0 = xi0 - q[j, 0]
+                    r1 = xi1 - q[j, 1]
+                    r2 = xi2 - q[j, 2] if D == 3 else 0.0
+                    rr = r0 * r0 + r1 * r1 + r2 * r2
+                    vr = (vi0 - q[j, D]) * r0 + (vi1 - q[j, D + 1]) * r1
+                    if D == 3:
+                        vr += (vi2 - q[j, D + 2]) * r2
+                    coef = (pi_r2 + q[j, 2 * D + 1]
+                            - av * min(vr, 0.0) / ((rr + eps) * (rhoi + q[j, 2 * D])))
                     sc = m * coef * f
                     ax += sc * r0
                     ay += sc * r1
                     a_out[j, 0] -= sc * r0
                     a_out[j, 1] -= sc * r1
+                    if D == 3:
+                        az += sc * r2
+                        a_out[j, 2] -= sc * r2
                     if shifting:
                         w = kernel_w(kind, math.sqrt(rr), H, kc)
-                        vj = m * q[j, Q_INV_RHO]
+                        vj = m * q[j, 2 * D + 2]
                         sh0 -= vj * f * r0
                         sh1 -= vj * f * r1
                         shc += vj * w
                         shift[j, 0] += vol_i * f * r0
                         shift[j, 1] += vol_i * f * r1
-                        shift[j, 2] += vol_i * w
+                        if D == 3:
+                            sh2 -= vj * f * r2
+                            shift[j, 2] += vol_i * f * r2
+                        shift[j, D] += vol_i * w
                         if surf[j] < SHIFT_SURFACE:
                             shb = 1.0
                         if surf_i < SHIFT_SURFACE:
-                            shift[j, 3] = 1.0
+                            shift[j, D + 1] = 1.0
                 if shifting:
                     shift[i, 0] += sh0
                     shift[i, 1] += sh1
-                    shift[i, 2] += shc
+                    if D == 3:
+                        shift[i, 2] += sh2
+                    shift[i, D] += shc
                     if shb > 0.0:
-                        shift[i, 3] = 1.0
+                        shift[i, D + 1] = 1.0
                 a_out[i, 0] += ax
                 a_out[i, 1] += ay
-    for i in prange(x.shape[0]):         # the walls, as in continuity_pass_2d
-        _, wx, wy, _, pw, _ = plane_terms(walls, kern, x[i], v[i, 0], v[i, 1], 0.0, rho[i],
-                                          pr2[i], p[i], g, visc_w, 2)
+                if D == 3:
+                    a_out[i, 2] += az
+    for i in prange(x.shape[0]):         # the walls, as in continuity_pass_fast
+        D = dim_on.ndim
+        vz = v[i, 2] if D == 3 else 0.0
+        _, wx, wy, wz, pw, _ = plane_terms(walls, kern, x[i], v[i, 0], v[i, 1], vz, rho[i],
+                                           pr2[i], p[i], g, visc_w, D)
         wall_power[i] = m * pw
         a_out[i, 0] += wx
-        a_out[i, 1] += wy - g
+        if D == 3:
+            a_out[i, 1] += wy
+            a_out[i, 2] += wz - g
+        else:
+            a_out[i, 1] += wy - g
     if shift.shape[0] > 0:
         w0 = kernel_w(kind, 0.0, H, kc)
         for i in prange(x.shape[0]):
-            finish_shift_one(shift, surf, walls, H, m * inv_rho[i] * w0, x[i], 2, i,
+            finish_shift_one(shift, surf, walls, H, m * inv_rho[i] * w0, x[i], dim_on.ndim, i,
                              prm.shift_walls)
 
 
 @njit(cache=True)
-def continuity_step_2d(fl, nb, kern, walls, prm, dom, dt, shift_on, pairs, stats):
-    """``continuity_step`` on the 2-D fast passes."""
-    continuity_pass_2d(fl, nb, kern, walls, prm, pairs)
-    update_density_pressure(fl, prm, dt, 2)
-    force_pass_2d(fl, nb, kern, walls, prm, shift_on, pairs)
-    kick_absorb_check(fl, dom, prm.mass, dt, 2, stats)
+def continuity_step_fast(fl, nb, kern, walls, prm, dom, dt, shift_on, dim_on, pairs, stats):
+    """``continuity_step`` on the fast passes."""
+    dim = dim_on.ndim
+    continuity_pass_fast(fl, nb, kern, walls, prm, pairs, dim_on)
+    update_density_pressure(fl, prm, dt, dim)
+    force_pass_fast(fl, nb, kern, walls, prm, shift_on, pairs, dim_on)
+    kick_absorb_check(fl, dom, prm.mass, dt, dim, stats)
 
 
 __all__ = ["WCSPH", "WCSPHStep", "Fluid", "Params", "Pairs", "N_STATS"]

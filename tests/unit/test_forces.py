@@ -95,12 +95,33 @@ def test_fast_passes_match_the_general_ones(scheme):
     np.testing.assert_allclose(a.rho, b.rho, rtol=0, atol=1e-6)
 
 
+@pytest.mark.parametrize("scheme", [None, {"shifting": 0.5}])
+def test_fast_passes_match_the_general_ones_in_3d(scheme):
+    """The 3-D fast passes, the same way: a 3-D dam break into the tank's corner (an impact,
+    corners where three planes meet) after 300 steps (0.28 s: its front is at the far walls),
+    both ways."""
+    runs = []
+    for fast in (True, False):
+        sim = Simulation(scenes.dam_break(dim=3, dx=0.05, scheme=scheme))
+        assert sim.scheme.fast_path
+        sim.scheme.select_passes(fast)
+        sim.scheme.evaluate()
+        for _ in range(300):
+            sim.step()
+        runs.append(sim.state)
+    a, b = runs
+    assert np.abs(a.v).max() > 0.5                   # the column has collapsed
+    np.testing.assert_allclose(a.x, b.x, rtol=0, atol=1e-9)
+    np.testing.assert_allclose(a.v, b.v, rtol=0, atol=1e-8)
+    np.testing.assert_allclose(a.rho, b.rho, rtol=0, atol=1e-6)
+
+
 @pytest.mark.parametrize("scheme, dim, nu, fast", [
     (None, 2, 0.0, True), (PRESETS["accurate"]["scheme"], 2, 0.0, True),
     ({"density": "summation"}, 2, 0.0, False), ({"dissipation": "riemann"}, 2, 0.0, False),
     ({"diffusion_correction": "renormalised"}, 2, 0.0, False),
     ({"wall_pressure_gradient": "renormalised"}, 2, 0.0, False), (None, 2, 1e-3, False),
-    (None, 3, 0.0, False)])
+    (None, 3, 0.0, True), ({"density": "summation"}, 3, 0.0, False)])
 def test_fast_path_taken_only_where_it_applies(scheme, dim, nu, fast):
     sc = scenes.hydrostatic_tank(dim=dim, dx=0.05, scheme=scheme, physics=Physics(nu=nu))
     sim = Simulation(sc)
