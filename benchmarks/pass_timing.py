@@ -1,6 +1,6 @@
 """The WCSPH passes timed one by one: WaveMachine-v0's tank (1,370 particles at d/10) after 40
 env steps of the Biesel sine, each compiled pass called alone in blocks of ``--calls``, the
-fastest of ``--blocks`` blocks kept (a shared machine is noisy), for the 2-D fast path and the
+fastest of ``--blocks`` blocks kept (a shared machine is noisy), for the fast path and the
 general passes on the same state (``WCSPHStep.fast_path``, docs/results.md "The 2-D fast path").
 The passes are called with dt = 0, so the state does not move; the pair counts are printed
 beside them. The fast path's continuity pass also leaves the pairs within H for its force pass

@@ -70,7 +70,7 @@ def test_free_blob_feels_only_gravity():
     {"c0_factor": 7.0, "cfl": 0.8, "alpha": 0.005, "delta": 0.05, "shifting": 1.0,
      "shifting_walls": "taper"}])                                                  # waves preset
 def test_fast_passes_match_the_general_ones(scheme):
-    """The 2-D fast passes (``WCSPHStep.fast_path``) are the general passes with the options
+    """The fast passes (``WCSPHStep.fast_path``), in 2-D, are the general passes with the options
     that are off removed: a flap wave machine's state after 300 steps (0.7 s) agrees to round-off.
     Its lists are first rebuilt from too few columns, so that the fast path's pairs within H
     (``wcsph.Pairs``) must follow the lists as they grow."""
