@@ -1,7 +1,8 @@
 """The WCSPH passes timed one by one: WaveMachine-v0's tank (1,370 particles at d/10) after 40
 env steps of the Biesel sine, each compiled pass called alone in blocks of ``--calls``, the
 fastest of ``--blocks`` blocks kept (a shared machine is noisy), for the fast path and the
-general passes on the same state (``WCSPHStep.fast_path``, docs/results.md "The 2-D fast path").
+general passes on the same state (``WCSPHStep.fast_path``; docs/results.md "The fast path's pairs
+within H ..." and "The 2-D fast path").
 The passes are called with dt = 0, so the state does not move; the pair counts are printed
 beside them. The fast path's continuity pass also leaves the pairs within H for its force pass
 (``wcsph.Pairs``), and its kick-drift packs the neighbour rows both read (``Fluid.q``), so the
@@ -64,6 +65,7 @@ def main(argv=None):
     fl, prm, nb, kern, walls, dim = st.fluid(), st.params, s.neighbours, s.kernel, s.walls, s.dim
     pairs = st._fast_pairs()
     on = st._dim_on
+    W.pack_rows(fl, st.hyd, dim)    # the rows as the kick-drift leaves them for the continuity pass
     listed = int(nb.nnbr.sum())
     within = 0
     for i in range(s.n):

@@ -326,8 +326,8 @@ class WCSPHStep(TimeStep):
         self.speed_limit_reason = (f"exceeds the sound speed c0={self.c0:.3g} m/s (the weakly "
                                    f"compressible model broke down)")
         self._kick = CompiledCall(kick_drift)
-        # the presets' configuration takes the fast passes (same formulas; "the 2-D fast
-        # path" below, and its 3-D twin); every other the general ones
+        # the presets' configuration takes the fast passes, in 2-D and 3-D (same formulas;
+        # "the fast path" below); every other the general ones
         self.fast_path = (not self._summation and not renorm and not wall_pgrad
                           and self.params.riemann_eta == 0.0 and self.params.nu == 0.0)
         # the fast passes' compile-time switches (zero-size arrays whose rank is the switch)

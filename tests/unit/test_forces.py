@@ -6,6 +6,7 @@ from numba import njit
 
 from solver import Simulation, scenes
 from solver.scene import FluidBlock, Physics
+from solver.schemes.wcsph import Pairs
 from solver.walls import plane_terms
 from sph_gym.presets import PRESETS
 
@@ -72,8 +73,8 @@ def test_free_blob_feels_only_gravity():
 def test_fast_passes_match_the_general_ones(scheme):
     """The fast passes (``WCSPHStep.fast_path``), in 2-D, are the general passes with the options
     that are off removed: a flap wave machine's state after 300 steps (0.7 s) agrees to round-off.
-    Its lists are first rebuilt from too few columns, so that the fast path's pairs within H
-    (``wcsph.Pairs``) must follow the lists as they grow."""
+    Its lists are first rebuilt from too few columns and its pairs within H (``wcsph.Pairs``)
+    made too narrow, so that the pairs must follow the lists' width."""
     runs = []
     for fast in (True, False):
         sim = Simulation(scenes.wave_machine(dx=0.03, paddle="flap", scheme=scheme))
@@ -84,9 +85,14 @@ def test_fast_passes_match_the_general_ones(scheme):
         sim._set_neighbours()
         sim.rebuild_neighbours()    # overflows, and grows the lists to fit
         assert sim.neighbours.nbr.shape[1] > 2
+        n = sim.n
+        sim.scheme._pairs = Pairs(np.zeros((n, 2), np.int32), np.zeros((n, 2)),
+                                  np.zeros(n, np.int32))
         sim.scheme.evaluate()
         for _ in range(300):
             sim.step()
+        if fast:
+            assert sim.scheme._pairs.j.shape == sim.neighbours.nbr.shape
         runs.append(sim.state)
     a, b = runs
     assert np.abs(a.v).max() > 0.01                  # the flap has moved the water
@@ -98,7 +104,7 @@ def test_fast_passes_match_the_general_ones(scheme):
 @pytest.mark.parametrize("scheme", [None, {"shifting": 0.5}])
 def test_fast_passes_match_the_general_ones_in_3d(scheme):
     """The 3-D fast passes, the same way: a 3-D dam break into the tank's corner (an impact,
-    corners where three planes meet) after 300 steps (0.28 s: its front is at the far walls),
+    corners where three planes meet) after 300 steps (0.27 s: its front is at the far walls),
     both ways."""
     runs = []
     for fast in (True, False):
@@ -114,6 +120,24 @@ def test_fast_passes_match_the_general_ones_in_3d(scheme):
     np.testing.assert_allclose(a.x, b.x, rtol=0, atol=1e-9)
     np.testing.assert_allclose(a.v, b.v, rtol=0, atol=1e-8)
     np.testing.assert_allclose(a.rho, b.rho, rtol=0, atol=1e-6)
+
+
+def test_fast_shift_sums_match_the_general_ones_in_3d():
+    """The 3-D fast force pass's shifting sums (each particle's shift, its kernel completeness)
+    are the general pass's: a jiggled 3-D tank deep enough for an interior that shifts."""
+    out = []
+    for fast in (True, False):
+        sim = Simulation(scenes.hydrostatic_tank(dim=3, dx=0.05, depth=0.4,
+                                                 scheme={"shifting": 0.5}))
+        assert sim.scheme.fast_path
+        sim.scheme.select_passes(fast)
+        _disturbed(sim, 5)
+        out.append((sim.scheme.shift.copy(), sim.scheme.surf.copy()))
+    (sf, cf), (sg, cg) = out
+    moved = np.abs(sf[:, :3]).max(axis=1) > 0
+    assert 0.1 * len(moved) < moved.sum() < len(moved)     # an interior shifts, the surface not
+    np.testing.assert_allclose(sf, sg, rtol=0, atol=1e-12 * np.abs(sg).max())
+    np.testing.assert_allclose(cf, cg, rtol=0, atol=1e-12)
 
 
 @pytest.mark.parametrize("scheme, dim, nu, fast", [
