@@ -19,7 +19,8 @@ preset (``shifting 0.1 at d/10``, with the Riemann dissipation ``Riemann dissipa
 (d/10)``, ``shift scan: ...``, and at d/20 against ``no shifting at d/20``; with the walls'
 bands unshifted, ``walls unshifted: ...``, and at the accurate preset ``d/30 accurate, s 1,
 walls unshifted``; the "waves" preset, ``waves preset``, and shifting 1 with the walls' bands
-unshifted and alpha 0, ``walls none, alpha 0``). Prints one line per run and writes
+unshifted and alpha 0, ``walls none, alpha 0``); candidates for an accurate preset with
+shifting at d/20 (``accurate candidate ...``, session 27). Prints one line per run and writes
 wave_decay.{csv,md}.
 """
 import argparse
@@ -75,6 +76,16 @@ def runs(quick):
             out += [(f"{name} at d/20", "piston", 1.0, d / 20, sch, {})]
         out += [("d/30 accurate, s 1, walls unshifted", "piston", 1.0, d / 30,
                  dict(accurate, shifting=1.0, shifting_walls="none"), {})]
+        # session 27: candidates for an accurate preset that keeps its waves -- the waves
+        # preset's dissipation and shifting at the accurate preset's sound speed and Courant
+        # number, at d/20; and with the density diffusion (0.1) and alpha 0.01 that two of the
+        # impact hard cases needed (docs/results.md, "An accurate preset with shifting, tried")
+        cand = {"c0_factor": 10.0, "cfl": 0.4, "alpha": 0.005, "delta": 0.05, "shifting": 1.0,
+                "shifting_walls": "taper"}
+        out += [("accurate candidate at d/20", paddle, T, d / 20, cand, {}) for T in (1.0, 1.5)
+                for paddle in ("piston", "flap")]
+        out += [("accurate candidate, delta 0.1, alpha 0.01 at d/20", paddle, 1.0, d / 20,
+                 dict(cand, alpha=0.01, delta=0.1), {}) for paddle in ("piston", "flap")]
         out += [("fast preset", "piston", 1.5, d / 10, new_fast, {}),
                 ("fast preset", "flap", 1.5, d / 10, new_fast, {}),
                 ("old fast preset", "piston", 1.5, d / 10, FAST, {}),
