@@ -71,6 +71,15 @@ from .base import (N_STATS, S_ABSORBED, S_AMAX, S_BAD, S_IMPULSE_WORK, S_NHIT, S
 # no 'nnan'/'ninf': the divergence checks rely on NaN propagating
 FASTMATH = {'nsz', 'arcp', 'contract', 'afn', 'reassoc'}
 WALL_ALPHA_MIN = 0.02   # the walls' artificial viscosity is at least this (damps wall chatter)
+# the least continuity density (a fraction of rho0). A detached particle (more than
+# eos.SPRAY_DEFICIT below rho0) carries no pressure, and where its neighbours spread apart --
+# a film thinning on the floor -- its density keeps falling with nothing to restore it: the
+# continuity sum's rate, sum_j m_j v_ij . grad W_ij, does not scale with rho_i, so it passes
+# zero. In the 3-D dam break into a corner (the solver's default scheme) a floor particle
+# went from 0.94 rho0 to below zero in 0.02 s, 3.06 s in, and its 1/rho in the neighbours'
+# density diffusion blew the step up (docs/results.md, "A film particle's density"). No bulk
+# particle comes near it (spray in the hard cases reaches 0.2 rho0).
+RHO_FLOOR = 0.1
 
 # the arrays the passes read and write, in storage (cell) order
 Fluid = namedtuple("Fluid", "x v rho p a drho inv_rho hyd pr2 wall_power grad gm pgrad pgm "
@@ -640,8 +649,8 @@ def prepare_forces_one(rho, p, inv_rho, pr2, a, grad, gm, dim, i, pgm, shift):
 
 @njit(cache=True, parallel=True)
 def update_density_pressure(fl, prm, dt, dim):
-    """rho += dt drho, p = floored_pressure(rho), and the inputs of the force pass (inv_rho,
-    p/rho^2, a = 0), in one parallel pass."""
+    """rho += dt drho (at least ``RHO_FLOOR`` rho0), p = floored_pressure(rho), and the
+    inputs of the force pass (inv_rho, p/rho^2, a = 0), in one parallel pass."""
     rho = fl.rho
     drho = fl.drho
     p = fl.p
@@ -654,8 +663,11 @@ def update_density_pressure(fl, prm, dt, dim):
     shift = fl.shift
     q = fl.q
     eos, rho0, c0, gamma, p_min = prm.eos, prm.rho0, prm.c0, prm.gamma, prm.p_min
+    rho_min = RHO_FLOOR * rho0
     for i in prange(rho.shape[0]):
         r = rho[i] + dt * drho[i]
+        if r < rho_min:         # (NaN passes through to the divergence checks)
+            r = rho_min
         rho[i] = r
         p[i] = floored_pressure(eos, r, rho0, c0, gamma, p_min)
         prepare_forces_one(rho, p, inv_rho, pr2, a, grad, gm, dim, i, pgm, shift)
