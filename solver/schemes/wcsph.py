@@ -973,7 +973,10 @@ def force_pass(fl, nb, kern, walls, prm, dim):
         # class docstring). (Read one step late, from the last pass, the term fed the mode
         # it continues with a lag: at cfl 0.8 sloshing mode 1 grew, then broke up.)
         for i in prange(x.shape[0]):
-            if near[i] > 0.0:
+            # (as the walls' pressure terms, none in tension: a spray particle's renormalised
+            # gradient is noise, and continued into a wall it drove one such particle of the
+            # 3-D dam break into a corner, at 0.35 rho0 near the floor, to diverge at 0.48 s)
+            if near[i] > 0.0 and p[i] >= 0.0:
                 renormalise_one(pgrad, pgm, rho[i] * g, dim, i)
                 ir = 1.0 / rho[i]
                 d1 = (-pgrad[i, 1] * ir) if dim == 3 else 0.0

@@ -104,3 +104,33 @@ def test_save_load_and_threads_are_exact(tmp_path):
     finally:
         numba.set_num_threads(n0)
     np.testing.assert_array_equal(out[0], out[1])
+
+
+def test_no_continuation_in_tension():
+    """As the walls' pressure terms, the continued gradient leaves a particle in tension alone
+    (a spray particle's renormalised gradient is noise: continued into the floor it drove one
+    of the 3-D dam break into a corner to diverge, docs/results.md "A film particle's
+    density"). The floor layer of the test above, every second particle of its first row put
+    in slight tension (rho = 0.995 rho0, p < 0): on those the option changes nothing, on the
+    rest of the row it adds the gradient beyond the floor."""
+    L, d, dx = 1.0, 0.3, 0.02
+    acc = {}
+    for setting in ("renormalised", "hydrostatic"):
+        sc = scenes.hydrostatic_tank(dim=2, dx=dx, length=L, depth=d,
+                                     scheme={"c0_factor": 20.0, "wall_pressure_gradient": setting})
+        sim = Simulation(sc)
+        x = sim._x
+        rho0, g = sc.physics.rho0, sc.physics.g
+        p = rho0 * g * (d - x[:, 1]) - rho0 * 0.5 * (x[:, 0] - L / 2)
+        sim._rho[:] = sc.scheme.lattice_density(sc)(p)
+        first = (x[:, 1] < dx) & (x[:, 0] > 0.3 * L) & (x[:, 0] < 0.7 * L)
+        tense = first & (np.round(x[:, 0] / dx - 0.5).astype(int) % 2 == 0)
+        sim._rho[tense] = 0.995 * rho0
+        sim._v[:] = 0.0
+        sim.scheme.evaluate()
+        assert (sim.scheme.fluid().p[tense] < 0).all()
+        acc[setting] = sim.scheme.a.copy()
+    diff = np.abs(acc["renormalised"][:, 0] - acc["hydrostatic"][:, 0])
+    assert tense.sum() >= 5 and (first & ~tense).sum() >= 5
+    assert diff[tense].max() < 1e-9, diff[tense]             # (round-off)
+    assert diff[first & ~tense].min() > 0.05, diff[first & ~tense]     # ~0.13 m/s^2 added
