@@ -1,7 +1,8 @@
 """The long hard-case stability suite: every case of ``solver.validation.HARD_CASES`` for its
 long duration (a minute of bang-bang wall, a minute of still tank, 30 s of a flap at
-+-27 degrees and of waves at 0.8x breaking, 5 s of dam breaks into the far wall, 3 s of 3-D
-dam breaks, ...). tests/test_stability.py runs the same cases briefly in CI.
++-27 degrees and of waves at 0.8x breaking, 5 s of dam breaks into the far wall, 3 s of a 3-D
+dam break, 8 s of one into a corner, ...). tests/test_stability.py runs the same cases briefly
+in CI.
 
     python benchmarks/stability.py [--cases NAME ...] [--short] [--threads K] [--scheme JSON]
                                    [--name STEM] [--out benchmarks/results]

@@ -587,8 +587,10 @@ HARD_CASES = {
     "dam_break_3d": (_scene_only(scenes.dam_break, dim=3, dx=0.04, column_width=0.2,
                                  column_height=0.4, tank_length=0.6, tank_height=0.5, width=0.3),
                      0.4, 3.0, 0.05, 0.10, None),
-    # diverged at t = 0.32 s at a/dx = 10 before wall tension was bounded (eos.tension_floor)
-    "dam_break_3d_corner_impact": (_dam_break_3d_corner, 0.5, 3.0, 0.05, 0.10, None),
+    # diverged at t = 0.32 s at a/dx = 10 before wall tension was bounded (eos.tension_floor);
+    # long: 8 s, past the 3.06 s at which a film particle's density passed zero before the
+    # density floor (wcsph.RHO_FLOOR)
+    "dam_break_3d_corner_impact": (_dam_break_3d_corner, 0.5, 8.0, 0.05, 0.10, None),
     # 1 % of sqrt(g d): the hydrostatic acceptance bound, held for a minute
     "still_tank": (_still_tank, 1.0, 60.0, 1.0, 0.01, 0.01 * math.sqrt(9.81 * 0.3)),
     # the same at the environments' d/10, sampled every 0.1 s
