@@ -2,7 +2,8 @@
 docs/results.md ("A new fast preset").
 
 ``fast``: what the environments use by default -- coarse enough for RL (d/10: WaveMachine-v0
-runs about 80 env steps per second on one core). Its dissipation (artificial viscosity
+runs about 150 env steps per second on one core, docs/results.md "The fast path's pairs within
+H and packed rows"). Its dissipation (artificial viscosity
 alpha = 0.005,
 density diffusion delta = 0.05) was picked from a documented grid around the old preset
 (alpha = 0.05, delta = 0.1; then 0.01 / 0.07) as the lowest that keeps a still d/10 tank
@@ -24,11 +25,17 @@ for 1.29x the solver steps. The linear absorber's WaveAbsorb-v0 return moved tow
 (-19.8 -> -12.0 %), its WaveAbsorb-v1 return did not (-7.9 -> -8.9 %; v1's reward leaves out
 the mean level, where most of v0's sensitivity was) (docs/results.md, "The absorber's d/10 gap
 split, and the sound speed").
-``accurate``: for validation runs (d/30, c0 = 10 sqrt(g d); about 30x the cost). Its regular
+``accurate``: for validation runs (d/30, c0 = 10 sqrt(g d); about 80x the fast preset's cost on
+the wave-decay flume, 14.4 against 0.18 wall s per simulated second, session 27). Its regular
 waves (kd 1.37) lose 1.93 % of their height per wavelength; the fast preset's alpha 0.005 and
 delta 0.05 at d/30 would take that to 1.23 %, but then a 3-D dam break and a dam break into
 the far wall compress beyond their hard-case bounds, so it keeps alpha 0.02 and delta 0.1
-(docs/results.md, "The accurate preset's decay, split").
+(docs/results.md, "The accurate preset's decay, split"). The waves preset's dissipation and
+shifting at its c0 and cfl, at d/20, would keep the waves (6 % lost over 8 wavelengths, at 0.38x
+the cost) but fail two impact hard cases, and the walls' pressure gradient option, which would
+bring the narrow 3-D channel's period within 2.5 %, still lets the 3-D dam break into a corner
+diverge at 4.64 s (docs/results.md, "A film particle's density ... and an accurate preset with
+shifting, tried").
 ``waves``: the fast preset with particle shifting (``shifting=1``, set in smoothly within H
 of a wall, ``shifting_walls="taper"``), for waves that must travel many wavelengths at d/10 (a
 long flume, a far-field gauge): regular waves lose 0.60 / 0.46 % of their height per

@@ -174,7 +174,9 @@ class WCSPH(SchemeSettings):
         hydrostatic: at a vertical wall its estimate is biased near the surface (+0.45 m/s^2
         in a still d/10 tank) and at the floor's corners (+0.27), and continuing it tripled
         sloshing mode 1's damping (docs/results.md, "The walls' horizontal pressure
-        gradient"). Costs one more accumulation in the force pass.
+        gradient"). Like the walls' pressure terms it leaves a particle in tension alone (a
+        spray particle's gradient is noise; docs/results.md, "A film particle's density").
+        Costs one more accumulation in the force pass, and runs the general passes.
     riemann_floor : float
         A linear floor under the limiter, beta >= ``riemann_floor`` c0 (0-1; default 0, the
         limiter of Zhang et al.): the quadratic dissipation alone leaves particle-scale
