@@ -24,6 +24,10 @@ OLD_FAST = {"c0_factor": 5.0, "cfl": 0.4, "alpha": 0.05, "delta": 0.1}
 
 def runs():
     from sph_gym.presets import PRESETS
+    # the accurate preset before session 27 (its rows keep their recorded meaning; the preset
+    # now adds the walls' pressure gradient: the "accurate preset + wall gradient" rows)
+    old_accurate = {"dx_over_depth": 1 / 30, "scheme": {"c0_factor": 10.0, "cfl": 0.4,
+                                                        "alpha": 0.02}}
     out = []
     for name, pre in (("fast preset", PRESETS["fast"]), ("old fast preset",
                                                          {"dx_over_depth": 0.1, "scheme": OLD_FAST}),
@@ -33,16 +37,15 @@ def runs():
                       ("fast preset, shifting 0.1",
                        dict(PRESETS["fast"], scheme=dict(PRESETS["fast"]["scheme"],
                                                          shifting=0.1))),
-                      ("accurate preset", PRESETS["accurate"]),
+                      ("accurate preset", old_accurate),
                       ("shifting 0.1 with Riemann (fast preset)",
                        dict(PRESETS["fast"], scheme=dict(PRESETS["fast"]["scheme"],
                                                          dissipation="riemann", shifting=0.1))),
                       ("accurate preset, shifting 0.1",
-                       dict(PRESETS["accurate"], scheme=dict(PRESETS["accurate"]["scheme"],
-                                                             shifting=0.1))),
+                       dict(old_accurate, scheme=dict(old_accurate["scheme"], shifting=0.1))),
                       ("accurate preset + wall gradient",
-                       dict(PRESETS["accurate"], scheme=dict(PRESETS["accurate"]["scheme"],
-                                                             wall_pressure_gradient="renormalised")))):
+                       dict(old_accurate, scheme=dict(old_accurate["scheme"],
+                                                      wall_pressure_gradient="renormalised")))):
         for mode in (1, 2, 3):
             out.append((name, mode, pre["scheme"], {"dx": 0.3 * pre["dx_over_depth"]}))
     # the shifting scan on the fast preset (docs/results.md, "Particle shifting")
@@ -66,8 +69,8 @@ def runs():
                 out.append((f"{name}{'' if dx == 0.03 else ', d/20'}", mode, sch, {"dx": dx}))
     for mode in (1, 2, 3):
         out.append(("d/30 accurate, s 1, no wall shift", mode,
-                    dict(PRESETS["accurate"]["scheme"], shifting=1.0, shifting_walls="none"),
-                    {"dx": 0.3 * PRESETS["accurate"]["dx_over_depth"]}))
+                    dict(old_accurate["scheme"], shifting=1.0, shifting_walls="none"),
+                    {"dx": 0.3 * old_accurate["dx_over_depth"]}))
     ctl = [("old fast preset, 16 periods", {}, {}),
            ("settled 3 s", {}, {"settle": 3.0}),
            ("a = 6 mm", {}, {"amplitude": 0.006}),

@@ -36,7 +36,11 @@ def hydrostatic_density_gradient(eos, rho, rho0, c0, gamma, g):
     """|d rho / d z| of fluid at rest at density rho: rho g / c(rho)^2 (kg/m^4), with the
     local sound speed c^2 = dp/drho (Tait: c0^2 (rho/rho0)^(gamma - 1); linear: c0^2). At
     the 3.6 % compression of a tank's floor with c0 = 5 sqrt(g d) the Tait value is 16 %
-    below the linear rho0 g / c0^2."""
+    below the linear rho0 g / c0^2. Detached spray (more than ``SPRAY_DEFICIT`` below rho0)
+    stands at rest nowhere: it takes the value at that deficit (the Tait value grows as
+    rho^(1 - gamma), ~1e5 times the bulk's at 0.1 rho0, and in the density diffusion's
+    hydrostatic correction it drove a spray particle's density up without bound)."""
+    rho = max(rho, (1.0 - SPRAY_DEFICIT) * rho0)
     if eos == TAIT:
         r = rho / rho0
         if gamma == 7.0:

@@ -588,7 +588,7 @@ HARD_CASES = {
                                  column_height=0.4, tank_length=0.6, tank_height=0.5, width=0.3),
                      0.4, 3.0, 0.05, 0.10, None),
     # diverged at t = 0.32 s at a/dx = 10 before wall tension was bounded (eos.tension_floor);
-    # long: 8 s, past the 3.06 s at which a film particle's density passed zero before the
+    # long: 8 s, past the 3.07 s at which a film particle's density passed zero before the
     # density floor (wcsph.RHO_FLOOR)
     "dam_break_3d_corner_impact": (_dam_break_3d_corner, 0.5, 8.0, 0.05, 0.10, None),
     # 1 % of sqrt(g d): the hydrostatic acceptance bound, held for a minute

@@ -25,17 +25,21 @@ for 1.29x the solver steps. The linear absorber's WaveAbsorb-v0 return moved tow
 (-19.8 -> -12.0 %), its WaveAbsorb-v1 return did not (-7.9 -> -8.9 %; v1's reward leaves out
 the mean level, where most of v0's sensitivity was) (docs/results.md, "The absorber's d/10 gap
 split, and the sound speed").
-``accurate``: for validation runs (d/30, c0 = 10 sqrt(g d); about 80x the fast preset's cost on
-the wave-decay flume, 14.4 against 0.18 wall s per simulated second, session 27). Its regular
-waves (kd 1.37) lose 1.93 % of their height per wavelength; the fast preset's alpha 0.005 and
-delta 0.05 at d/30 would take that to 1.23 %, but then a 3-D dam break and a dam break into
-the far wall compress beyond their hard-case bounds, so it keeps alpha 0.02 and delta 0.1
-(docs/results.md, "The accurate preset's decay, split"). The waves preset's dissipation and
-shifting at its c0 and cfl, at d/20, would keep the waves (6 % lost over 8 wavelengths, at 0.38x
-the cost) but fail two impact hard cases, and the walls' pressure gradient option, which would
-bring the narrow 3-D channel's period within 2.5 %, still lets the 3-D dam break into a corner
-diverge at 4.64 s (docs/results.md, "A film particle's density ... and an accurate preset with
-shifting, tried").
+``accurate``: for validation runs (d/30, c0 = 10 sqrt(g d), and since session 27 the walls'
+renormalised pressure gradient, ``wall_pressure_gradient="renormalised"``). The option brings
+the narrow 3-D channel's standing-wave period within 2.5 % (+2.48 % against +6.70 % without)
+and the wave three depths out within 3 % of Biesel (-2.3 % against -3.1 %, one gauge), damps
+sloshing a little less (zeta 0.0017 / 0.0037 / 0.0056 against 0.0021 / 0.0039 / 0.0058), and
+passes every long hard case since the density floor and its own tension rule (docs/results.md,
+"A film particle's density"); its regular waves (kd 1.37) lose 2.00 % of their height per
+wavelength (1.93 % without). It runs the general passes: 23.1 wall s per simulated second on
+the wave-decay flume against 14.6 without the option and 0.18 for the fast preset at d/10 (one
+thread, session 27). The fast preset's alpha 0.005 and delta 0.05 at d/30 would take the
+waves' loss to 1.23 %, but then a 3-D dam break and a dam break into the far wall compress
+beyond their hard-case bounds, so it keeps alpha 0.02 and delta 0.1 (docs/results.md, "The
+accurate preset's decay, split"); the waves preset's dissipation and shifting at d/20 would
+keep the waves (6 % lost over 8 wavelengths, at 0.38x the cost) but fail hard cases
+(docs/results.md, "An accurate preset with shifting, tried").
 ``waves``: the fast preset with particle shifting (``shifting=1``, set in smoothly within H
 of a wall, ``shifting_walls="taper"``), for waves that must travel many wavelengths at d/10 (a
 long flume, a far-field gauge): regular waves lose 0.60 / 0.46 % of their height per
@@ -65,5 +69,6 @@ PRESETS = {
     "waves": {"dx_over_depth": 1 / 10, "scheme": {"c0_factor": 7.0, "cfl": 0.8, "alpha": 0.005,
                                                    "delta": 0.05, "shifting": 1.0,
                                                    "shifting_walls": "taper"}},
-    "accurate": {"dx_over_depth": 1 / 30, "scheme": {"c0_factor": 10.0, "cfl": 0.4, "alpha": 0.02}},
+    "accurate": {"dx_over_depth": 1 / 30, "scheme": {"c0_factor": 10.0, "cfl": 0.4, "alpha": 0.02,
+                                                      "wall_pressure_gradient": "renormalised"}},
 }

@@ -76,9 +76,9 @@ WALL_ALPHA_MIN = 0.02   # the walls' artificial viscosity is at least this (damp
 # a film thinning on the floor -- its density keeps falling with nothing to restore it: the
 # continuity sum's rate, sum_j m_j v_ij . grad W_ij, does not scale with rho_i, so it passes
 # zero. In the 3-D dam break into a corner (the solver's default scheme) a floor particle
-# went from 0.94 rho0 to below zero in 0.02 s, 3.06 s in, and its 1/rho in the neighbours'
+# went from 0.94 rho0 to below zero in 0.02 s, 3.07 s in, and its 1/rho in the neighbours'
 # density diffusion blew the step up (docs/results.md, "A film particle's density"). No bulk
-# particle comes near it (spray in the hard cases reaches 0.2 rho0).
+# particle comes near it; spray of the dam breaks' hard cases does at times.
 RHO_FLOOR = 0.1
 
 # the arrays the passes read and write, in storage (cell) order
@@ -174,8 +174,8 @@ class WCSPH(SchemeSettings):
         hydrostatic: at a vertical wall its estimate is biased near the surface (+0.45 m/s^2
         in a still d/10 tank) and at the floor's corners (+0.27), and continuing it tripled
         sloshing mode 1's damping (docs/results.md, "The walls' horizontal pressure
-        gradient"). Like the walls' pressure terms it leaves a particle in tension alone (a
-        spray particle's gradient is noise; docs/results.md, "A film particle's density").
+        gradient"). It leaves a particle in tension or detached (p <= 0) alone: there its
+        gradient is noise (docs/results.md, "A film particle's density").
         Costs one more accumulation in the force pass, and runs the general passes.
     riemann_floor : float
         A linear floor under the limiter, beta >= ``riemann_floor`` c0 (0-1; default 0, the
@@ -668,7 +668,7 @@ def update_density_pressure(fl, prm, dt, dim):
     rho_min = RHO_FLOOR * rho0
     for i in prange(rho.shape[0]):
         r = rho[i] + dt * drho[i]
-        if r < rho_min:         # (NaN passes through to the divergence checks)
+        if rho_min > r > -math.inf:     # (NaN and -inf pass to the divergence checks)
             r = rho_min
         rho[i] = r
         p[i] = floored_pressure(eos, r, rho0, c0, gamma, p_min)
@@ -975,10 +975,9 @@ def force_pass(fl, nb, kern, walls, prm, dim):
         # class docstring). (Read one step late, from the last pass, the term fed the mode
         # it continues with a lag: at cfl 0.8 sloshing mode 1 grew, then broke up.)
         for i in prange(x.shape[0]):
-            # (as the walls' pressure terms, none in tension: a spray particle's renormalised
-            # gradient is noise, and continued into a wall it drove one such particle of the
-            # 3-D dam break into a corner, at 0.35 rho0 near the floor, to diverge at 0.48 s)
-            if near[i] > 0.0 and p[i] >= 0.0:
+            # (none in tension and none on spray, whose pressure is 0: there the renormalised
+            # gradient is noise from a nearly empty support)
+            if near[i] > 0.0 and p[i] > 0.0:
                 renormalise_one(pgrad, pgm, rho[i] * g, dim, i)
                 ir = 1.0 / rho[i]
                 d1 = (-pgrad[i, 1] * ir) if dim == 3 else 0.0

@@ -8,7 +8,7 @@ from solver.schemes import wcsph
 def test_density_stops_at_its_floor_and_nan_passes():
     """A detached particle whose neighbours spread apart loses continuity density at a rate
     that does not scale with its density, so without a floor it passes zero (the 3-D dam
-    break into a corner at 3.06 s, docs/results.md "A film particle's density"). The update
+    break into a corner at 3.07 s, docs/results.md "A film particle's density"). The update
     stops it at RHO_FLOOR rho0, leaves every other particle at rho + dt drho exactly, and
     lets a NaN through to the divergence checks."""
     sim = Simulation(scenes.hydrostatic_tank(dim=2, dx=0.05))

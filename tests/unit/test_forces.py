@@ -141,7 +141,8 @@ def test_fast_shift_sums_match_the_general_ones_in_3d():
 
 
 @pytest.mark.parametrize("scheme, dim, nu, fast", [
-    (None, 2, 0.0, True), (PRESETS["accurate"]["scheme"], 2, 0.0, True),
+    (None, 2, 0.0, True), (PRESETS["accurate"]["scheme"], 2, 0.0, False),   # (walls' gradient)
+    (PRESETS["waves"]["scheme"], 2, 0.0, True),
     ({"density": "summation"}, 2, 0.0, False), ({"dissipation": "riemann"}, 2, 0.0, False),
     ({"diffusion_correction": "renormalised"}, 2, 0.0, False),
     ({"wall_pressure_gradient": "renormalised"}, 2, 0.0, False), (None, 2, 1e-3, False),

@@ -106,13 +106,12 @@ def test_save_load_and_threads_are_exact(tmp_path):
     np.testing.assert_array_equal(out[0], out[1])
 
 
-def test_no_continuation_in_tension():
-    """As the walls' pressure terms, the continued gradient leaves a particle in tension alone
-    (a spray particle's renormalised gradient is noise: continued into the floor it drove one
-    of the 3-D dam break into a corner to diverge, docs/results.md "A film particle's
-    density"). The floor layer of the test above, every second particle of its first row put
-    in slight tension (rho = 0.995 rho0, p < 0): on those the option changes nothing, on the
-    rest of the row it adds the gradient beyond the floor."""
+def test_no_continuation_in_tension_or_spray():
+    """The continued gradient leaves a particle in tension or detached (p <= 0) alone: there
+    its renormalised gradient is noise from a nearly empty support. The floor layer of the
+    test above, every second particle of its first row put in slight tension (0.995 rho0,
+    p < 0) or made spray (0.5 rho0, p = 0): on those the option changes nothing, on the rest
+    of the row it adds the gradient beyond the floor."""
     L, d, dx = 1.0, 0.3, 0.02
     acc = {}
     for setting in ("renormalised", "hydrostatic"):
@@ -124,13 +123,18 @@ def test_no_continuation_in_tension():
         p = rho0 * g * (d - x[:, 1]) - rho0 * 0.5 * (x[:, 0] - L / 2)
         sim._rho[:] = sc.scheme.lattice_density(sc)(p)
         first = (x[:, 1] < dx) & (x[:, 0] > 0.3 * L) & (x[:, 0] < 0.7 * L)
-        tense = first & (np.round(x[:, 0] / dx - 0.5).astype(int) % 2 == 0)
+        k = np.round(x[:, 0] / dx - 0.5).astype(int)
+        tense = first & (k % 4 == 0)
+        spray = first & (k % 4 == 2)
         sim._rho[tense] = 0.995 * rho0
+        sim._rho[spray] = 0.5 * rho0
         sim._v[:] = 0.0
         sim.scheme.evaluate()
-        assert (sim.scheme.fluid().p[tense] < 0).all()
+        pr = sim.scheme.fluid().p
+        assert (pr[tense] < 0).all() and (pr[spray] == 0).all()
         acc[setting] = sim.scheme.a.copy()
+    quiet = tense | spray
     diff = np.abs(acc["renormalised"][:, 0] - acc["hydrostatic"][:, 0])
-    assert tense.sum() >= 5 and (first & ~tense).sum() >= 5
-    assert diff[tense].max() < 1e-9, diff[tense]             # (round-off)
-    assert diff[first & ~tense].min() > 0.05, diff[first & ~tense]     # ~0.13 m/s^2 added
+    assert tense.sum() >= 4 and spray.sum() >= 4 and (first & ~quiet).sum() >= 5
+    assert diff[quiet].max() < 1e-9, diff[quiet]             # (round-off)
+    assert diff[first & ~quiet].min() > 0.05, diff[first & ~quiet]     # ~0.13 m/s^2 added
