@@ -32,9 +32,9 @@ and the wave three depths out within 3 % of Biesel (-2.3 % against -3.1 %, one g
 sloshing a little less (zeta 0.0017 / 0.0037 / 0.0056 against 0.0021 / 0.0039 / 0.0058), and
 passes every long hard case since the density floor and its own tension rule (docs/results.md,
 "A film particle's density"); its regular waves (kd 1.37) lose 2.00 % of their height per
-wavelength (1.93 % without). It runs the general passes: 23.1 wall s per simulated second on
-the wave-decay flume against 14.6 without the option and 0.18 for the fast preset at d/10 (one
-thread, session 27). The fast preset's alpha 0.005 and delta 0.05 at d/30 would take the
+wavelength (1.93 % without). On the fast path the option costs 1.01-1.07x (one thread, the
+wave-decay flume; the accurate preset takes about 80x the fast preset's 0.18 wall s per
+simulated second there, session 27). The fast preset's alpha 0.005 and delta 0.05 at d/30 would take the
 waves' loss to 1.23 %, but then a 3-D dam break and a dam break into the far wall compress
 beyond their hard-case bounds, so it keeps alpha 0.02 and delta 0.1 (docs/results.md, "The
 accurate preset's decay, split"); the waves preset's dissipation and shifting at d/20 would

@@ -339,10 +339,11 @@ class WCSPHStep(TimeStep):
         self._kick = CompiledCall(kick_drift)
         # the presets' configuration takes the fast passes, in 2-D and 3-D (same formulas;
         # "the fast path" below); every other the general ones
-        self.fast_path = (not self._summation and not renorm and not wall_pgrad
+        self.fast_path = (not self._summation and not renorm
                           and self.params.riemann_eta == 0.0 and self.params.nu == 0.0)
         # the fast passes' compile-time switches (zero-size arrays whose rank is the switch)
         self._shift_on = np.empty((0,) * (2 if shifting else 1))
+        self._pg_on = np.empty((0,) * (2 if wall_pgrad else 1))
         self._dim_on = np.empty((0,) * dim)
         self._pairs = None          # the fast path's pairs within H (``_fast_pairs``)
         self.select_passes(self.fast_path)
@@ -363,8 +364,8 @@ class WCSPHStep(TimeStep):
         ones. The two agree to round-off; the tests compare them."""
         if fast and not self.fast_path:
             raise ValueError("fast passes need a continuity-density scheme with artificial "
-                             "viscosity, the hydrostatic delta correction, no laminar viscosity "
-                             "and the hydrostatic wall pressure gradient")
+                             "viscosity, the hydrostatic delta correction and no laminar "
+                             "viscosity")
         self._fast = fast
         self._close = CompiledCall(continuity_step_fast if fast else
                                    summation_step if self._summation else continuity_step)
@@ -384,7 +385,7 @@ class WCSPHStep(TimeStep):
             pack_rows(self._fluid, self.pr2, s.dim)
             pairs_within(self._fluid.x, s.neighbours, s.kernel, pairs, s.dim)
             force_pass_fast(self._fluid, s.neighbours, s.kernel, s.walls, self.params,
-                            self._shift_on, pairs, self._dim_on)
+                            self._shift_on, self._pg_on, pairs, self._dim_on)
         else:
             force_pass(self._fluid, s.neighbours, s.kernel, s.walls, self.params, s.dim)
 
@@ -424,7 +425,8 @@ class WCSPHStep(TimeStep):
                 pack_rows(fl, self.hyd, s.dim)
         if self._fast:
             self._close(fl, s.neighbours, s.kernel, s.walls, self.params, s.domain, dt,
-                        self._shift_on, self._dim_on, self._fast_pairs(), self.stats)
+                        self._shift_on, self._pg_on, self._dim_on, self._fast_pairs(),
+                        self.stats)
         else:
             self._close(fl, s.neighbours, s.kernel, s.walls, self.params, s.domain, dt, s.dim,
                         self.stats)
@@ -1166,8 +1168,8 @@ def summation_step(fl, nb, kern, walls, prm, dom, dt, dim, stats):
 
 # ------------------------------------------------------------------------ the fast path
 # The presets' configuration -- continuity density, artificial viscosity, the hydrostatic
-# delta correction, no laminar viscosity, the walls' hydrostatic pressure gradient, with or
-# without shifting -- has pair loops of its own. The general passes read their options at run
+# delta correction, no laminar viscosity, with or without shifting and the walls' renormalised
+# pressure gradient -- has pair loops of its own. The general passes read their options at run
 # time, and Numba compiles each prange body as a function of its own, to which those options
 # are run-time arguments: every optional term's branches, sums and scatters (and the 3-D
 # components) stay live in its pair loop. These loops are the general ones with those removed,
@@ -1310,12 +1312,13 @@ def pairs_within(x, nb, kern, pairs, dim):
 
 
 @njit(cache=True, parallel=True, fastmath=FASTMATH)
-def force_pass_fast(fl, nb, kern, walls, prm, shift_on, pairs, dim_on):
+def force_pass_fast(fl, nb, kern, walls, prm, shift_on, pg_on, pairs, dim_on):
     """``force_pass`` for the fast path (artificial viscosity; particle shifting's sums where
     it is on), over the pairs within H that ``continuity_pass_fast`` (or ``pairs_within``) left
     in ``pairs``: no distance test, no kernel gradient to evaluate again (``nb`` gives the
     slabs). ``shift_on`` and ``dim_on`` are zero-size arrays whose rank is the switch
-    (``shift_on``: 2 on, 1 off; ``dim_on``: the dimension), read inside the ``prange`` bodies so
+    (``shift_on`` and ``pg_on``, the walls' renormalised pressure gradient: 2 on, 1 off;
+    ``dim_on``: the dimension), read inside the ``prange`` bodies so
     that each combination compiles apart -- as a run-time branch the shifting sums made the
     fast preset's force pass 1.2x slower. Reads the neighbours from the packed rows ``fl.q``."""
     x = fl.x
@@ -1329,6 +1332,9 @@ def force_pass_fast(fl, nb, kern, walls, prm, shift_on, pairs, dim_on):
     wall_power = fl.wall_power
     shift = fl.shift
     surf = fl.surf
+    pgrad = fl.pgrad
+    pgm = fl.pgm
+    near = fl.wall_near
     pj = pairs.j
     pf = pairs.f
     pn = pairs.n
@@ -1342,9 +1348,20 @@ def force_pass_fast(fl, nb, kern, walls, prm, shift_on, pairs, dim_on):
     g = prm.g
     av = 2.0 * prm.alpha * prm.c0 * hs
     visc_w = prm.wall_alpha * prm.c0 * hs * hs * 2.0
+    if pg_on.ndim == 2:
+        # the walls' renormalised pressure gradient (as force_pass): only a particle within H
+        # of a plane uses it, so pairs with neither skip its sums
+        planes = walls.planes
+        for i in prange(x.shape[0]):
+            qn = 0.0
+            for kp in range(planes.shape[0]):
+                if signed_distance(planes, kp, x[i], dim_on.ndim) < H:
+                    qn = 1.0
+            near[i] = qn
     for colour in range(2):
         for k in prange(colour_slabs(slab, colour)):
             shifting = shift_on.ndim == 2      # (read in the body: see above)
+            wpg = pg_on.ndim == 2
             D = dim_on.ndim
             lo, hi = slab_range(slab, colour, k)
             for i in range(lo, hi):
@@ -1366,6 +1383,17 @@ def force_pass_fast(fl, nb, kern, walls, prm, shift_on, pairs, dim_on):
                 shc = 0.0
                 shb = 0.0
                 surf_i = surf[i] if shifting else 1.0
+                pg0 = 0.0
+                pg1 = 0.0
+                pg2 = 0.0
+                pm00 = 0.0
+                pm01 = 0.0
+                pm11 = 0.0
+                pm02 = 0.0
+                pm12 = 0.0
+                pm22 = 0.0
+                pi_ = p[i] if wpg else 0.0
+                near_i = near[i] if wpg else 0.0
                 for jj in range(pn[i]):
                     j = pj[i, jj]
                     f = pf[i, jj]                      # grad_i W = -f r_ij
@@ -1402,6 +1430,47 @@ def force_pass_fast(fl, nb, kern, walls, prm, shift_on, pairs, dim_on):
                             shb = 1.0
                         if surf_i < SHIFT_SURFACE:
                             shift[j, D + 1] = 1.0
+                    if wpg:
+                        if near_i + near[j] > 0.0:
+                            # V_j (p_j - p_i) grad_i W_ij and V_j F r_ij (x) r_ij, and j's
+                            vj = m * q[j, 2 * D + 2]
+                            dfp = -f * (p[j] - pi_)
+                            q00 = f * r0 * r0
+                            q01 = f * r0 * r1
+                            q11 = f * r1 * r1
+                            pg0 += vj * dfp * r0
+                            pg1 += vj * dfp * r1
+                            pm00 += vj * q00
+                            pm01 += vj * q01
+                            pm11 += vj * q11
+                            pgm[j, 0] += vol_i * dfp * r0
+                            pgm[j, 1] += vol_i * dfp * r1
+                            pgm[j, D] += vol_i * q00
+                            pgm[j, D + 1] += vol_i * q01
+                            pgm[j, D + 2] += vol_i * q11
+                            if D == 3:
+                                q02 = f * r0 * r2
+                                q12 = f * r1 * r2
+                                q22 = f * r2 * r2
+                                pg2 += vj * dfp * r2
+                                pm02 += vj * q02
+                                pm12 += vj * q12
+                                pm22 += vj * q22
+                                pgm[j, 2] += vol_i * dfp * r2
+                                pgm[j, 6] += vol_i * q02
+                                pgm[j, 7] += vol_i * q12
+                                pgm[j, 8] += vol_i * q22
+                if wpg:
+                    pgm[i, 0] += pg0
+                    pgm[i, 1] += pg1
+                    pgm[i, D] += pm00
+                    pgm[i, D + 1] += pm01
+                    pgm[i, D + 2] += pm11
+                    if D == 3:
+                        pgm[i, 2] += pg2
+                        pgm[i, 6] += pm02
+                        pgm[i, 7] += pm12
+                        pgm[i, 8] += pm22
                 if shifting:
                     shift[i, 0] += sh0
                     shift[i, 1] += sh1
@@ -1426,6 +1495,20 @@ def force_pass_fast(fl, nb, kern, walls, prm, shift_on, pairs, dim_on):
             a_out[i, 2] += wz - g
         else:
             a_out[i, 1] += wy - g
+    if pg_on.ndim == 2:
+        # the walls' continuation of this pass's gradient (as force_pass)
+        for i in prange(x.shape[0]):
+            D = dim_on.ndim
+            if near[i] > 0.0 and p[i] > 0.0:
+                renormalise_one(pgrad, pgm, rho[i] * g, D, i)
+                ir = 1.0 / rho[i]
+                d1 = (-pgrad[i, 1] * ir) if D == 3 else 0.0
+                tx, ty, tz = tangential_gradient_terms(walls, kern, x[i], -pgrad[i, 0] * ir,
+                                                       d1, 0.0, D)
+                a_out[i, 0] += tx
+                a_out[i, 1] += ty
+                if D == 3:
+                    a_out[i, 2] += tz
     if shift.shape[0] > 0:
         w0 = kernel_w(kind, 0.0, H, kc)
         for i in prange(x.shape[0]):
@@ -1434,12 +1517,13 @@ def force_pass_fast(fl, nb, kern, walls, prm, shift_on, pairs, dim_on):
 
 
 @njit(cache=True)
-def continuity_step_fast(fl, nb, kern, walls, prm, dom, dt, shift_on, dim_on, pairs, stats):
+def continuity_step_fast(fl, nb, kern, walls, prm, dom, dt, shift_on, pg_on, dim_on, pairs,
+                         stats):
     """``continuity_step`` on the fast passes."""
     dim = dim_on.ndim
     continuity_pass_fast(fl, nb, kern, walls, prm, pairs, dim_on)
     update_density_pressure(fl, prm, dt, dim)
-    force_pass_fast(fl, nb, kern, walls, prm, shift_on, pairs, dim_on)
+    force_pass_fast(fl, nb, kern, walls, prm, shift_on, pg_on, pairs, dim_on)
     kick_absorb_check(fl, dom, prm.mass, dt, dim, stats)
 
 

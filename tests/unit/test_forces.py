@@ -69,7 +69,9 @@ def test_free_blob_feels_only_gravity():
 @pytest.mark.parametrize("scheme", [
     {"c0_factor": 7.0, "cfl": 0.8, "alpha": 0.005, "delta": 0.05},                 # fast preset
     {"c0_factor": 7.0, "cfl": 0.8, "alpha": 0.005, "delta": 0.05, "shifting": 1.0,
-     "shifting_walls": "taper"}])                                                  # waves preset
+     "shifting_walls": "taper"},                                                   # waves preset
+    {"c0_factor": 10.0, "cfl": 0.4, "alpha": 0.02,
+     "wall_pressure_gradient": "renormalised"}])                                   # accurate
 def test_fast_passes_match_the_general_ones(scheme):
     """The fast passes (``WCSPHStep.fast_path``), in 2-D, are the general passes with the options
     that are off removed: a flap wave machine's state after 300 steps (0.7 s) agrees to round-off.
@@ -101,7 +103,8 @@ def test_fast_passes_match_the_general_ones(scheme):
     np.testing.assert_allclose(a.rho, b.rho, rtol=0, atol=1e-6)
 
 
-@pytest.mark.parametrize("scheme", [None, {"shifting": 0.5}])
+@pytest.mark.parametrize("scheme", [None, {"shifting": 0.5},
+                                    {"wall_pressure_gradient": "renormalised"}])
 def test_fast_passes_match_the_general_ones_in_3d(scheme):
     """The 3-D fast passes, the same way: a 3-D dam break into the tank's corner (an impact,
     corners where three planes meet) after 300 steps (0.27 s: its front is at the far walls),
@@ -141,11 +144,11 @@ def test_fast_shift_sums_match_the_general_ones_in_3d():
 
 
 @pytest.mark.parametrize("scheme, dim, nu, fast", [
-    (None, 2, 0.0, True), (PRESETS["accurate"]["scheme"], 2, 0.0, False),   # (walls' gradient)
+    (None, 2, 0.0, True), (PRESETS["accurate"]["scheme"], 2, 0.0, True),
     (PRESETS["waves"]["scheme"], 2, 0.0, True),
     ({"density": "summation"}, 2, 0.0, False), ({"dissipation": "riemann"}, 2, 0.0, False),
     ({"diffusion_correction": "renormalised"}, 2, 0.0, False),
-    ({"wall_pressure_gradient": "renormalised"}, 2, 0.0, False), (None, 2, 1e-3, False),
+    ({"wall_pressure_gradient": "renormalised"}, 2, 0.0, True), (None, 2, 1e-3, False),
     (None, 3, 0.0, True), ({"density": "summation"}, 3, 0.0, False)])
 def test_fast_path_taken_only_where_it_applies(scheme, dim, nu, fast):
     sc = scenes.hydrostatic_tank(dim=dim, dx=0.05, scheme=scheme, physics=Physics(nu=nu))
