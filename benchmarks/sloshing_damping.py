@@ -24,8 +24,7 @@ OLD_FAST = {"c0_factor": 5.0, "cfl": 0.4, "alpha": 0.05, "delta": 0.1}
 
 def runs():
     from sph_gym.presets import PRESETS
-    # the accurate preset before session 27 (its rows keep their recorded meaning; the preset
-    # now adds the walls' pressure gradient: the "accurate preset + wall gradient" rows)
+    # the accurate preset, pinned so that its rows keep their recorded meaning
     old_accurate = {"dx_over_depth": 1 / 30, "scheme": {"c0_factor": 10.0, "cfl": 0.4,
                                                         "alpha": 0.02}}
     out = []

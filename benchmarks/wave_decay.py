@@ -36,8 +36,7 @@ FAST = {"c0_factor": 5.0, "cfl": 0.4, "alpha": 0.05}     # the old fast preset (
 def runs(quick):
     from sph_gym.presets import PRESETS
     new_fast = PRESETS["fast"]["scheme"]
-    # the accurate preset before session 27 (its rows below keep their recorded meaning; the
-    # preset now adds the walls' pressure gradient: "accurate preset + wall gradient (d/30)")
+    # the accurate preset's scheme, pinned so that the rows below keep their recorded meaning
     accurate = {"c0_factor": 10.0, "cfl": 0.4, "alpha": 0.02}
     d = 0.3
     out = [("fast preset", "piston", 1.0, d / 10, new_fast, {}),
