@@ -751,13 +751,8 @@ def force_pass(fl, nb, kern, walls, prm, dim):
     band = dim + 1
     if wpg:
         # only a particle within H of a plane uses its gradient: pairs with neither skip it
-        planes = walls.planes
         for i in prange(x.shape[0]):
-            q = 0.0
-            for kp in range(planes.shape[0]):
-                if signed_distance(planes, kp, x[i], dim) < H:
-                    q = 1.0
-            near[i] = q
+            near[i] = near_a_plane(walls.planes, x[i], H, dim)
     for colour in range(2):
         for k in prange(colour_slabs(slab, colour)):
             lo, hi = slab_range(slab, colour, k)
@@ -977,18 +972,39 @@ def force_pass(fl, nb, kern, walls, prm, dim):
         # class docstring). (Read one step late, from the last pass, the term fed the mode
         # it continues with a lag: at cfl 0.8 sloshing mode 1 grew, then broke up.)
         for i in prange(x.shape[0]):
-            # (none in tension and none on spray, whose pressure is 0: there the renormalised
-            # gradient is noise from a nearly empty support)
-            if near[i] > 0.0 and p[i] > 0.0:
-                renormalise_one(pgrad, pgm, rho[i] * g, dim, i)
-                ir = 1.0 / rho[i]
-                d1 = (-pgrad[i, 1] * ir) if dim == 3 else 0.0
-                tx, ty, tz = tangential_gradient_terms(walls, kern, x[i], -pgrad[i, 0] * ir,
-                                                       d1, 0.0, dim)
-                a_out[i, 0] += tx
-                a_out[i, 1] += ty
-                if dim == 3:
-                    a_out[i, 2] += tz
+            if near[i] > 0.0:
+                continue_wall_gradient(pgrad, pgm, a_out, walls, kern, x[i], rho[i], p[i], g,
+                                       dim, i)
+
+
+@njit(cache=True, inline="always")
+def near_a_plane(planes, xi, H, dim):
+    """1.0 if xi lies within H of a wall plane, else 0.0 (the walls' pressure gradient: only
+    such a particle uses its renormalised gradient)."""
+    q = 0.0
+    for kp in range(planes.shape[0]):
+        if signed_distance(planes, kp, xi, dim) < H:
+            q = 1.0
+    return q
+
+
+@njit(cache=True, inline="always")
+def continue_wall_gradient(pgrad, pgm, a_out, walls, kern, xi, rho_i, p_i, g, dim, i):
+    """The walls' continuation of particle i's renormalised pressure gradient (its sums in
+    pgm, once every pair is in): the horizontal part of -grad p / rho, Psit(s) times its
+    part tangential to the planes (``walls.tangential_gradient_terms``), added to a_out[i].
+    None in tension and none on spray, whose pressure is 0: there the gradient is noise from
+    a nearly empty support."""
+    if p_i > 0.0:
+        renormalise_one(pgrad, pgm, rho_i * g, dim, i)
+        ir = 1.0 / rho_i
+        d1 = (-pgrad[i, 1] * ir) if dim == 3 else 0.0
+        tx, ty, tz = tangential_gradient_terms(walls, kern, xi, -pgrad[i, 0] * ir, d1, 0.0,
+                                               dim)
+        a_out[i, 0] += tx
+        a_out[i, 1] += ty
+        if dim == 3:
+            a_out[i, 2] += tz
 
 
 @njit(cache=True, inline="always")
@@ -1351,13 +1367,8 @@ def force_pass_fast(fl, nb, kern, walls, prm, shift_on, pg_on, pairs, dim_on):
     if pg_on.ndim == 2:
         # the walls' renormalised pressure gradient (as force_pass): only a particle within H
         # of a plane uses it, so pairs with neither skip its sums
-        planes = walls.planes
         for i in prange(x.shape[0]):
-            qn = 0.0
-            for kp in range(planes.shape[0]):
-                if signed_distance(planes, kp, x[i], dim_on.ndim) < H:
-                    qn = 1.0
-            near[i] = qn
+            near[i] = near_a_plane(walls.planes, x[i], H, dim_on.ndim)
     for colour in range(2):
         for k in prange(colour_slabs(slab, colour)):
             shifting = shift_on.ndim == 2      # (read in the body: see above)
@@ -1498,17 +1509,9 @@ def force_pass_fast(fl, nb, kern, walls, prm, shift_on, pg_on, pairs, dim_on):
     if pg_on.ndim == 2:
         # the walls' continuation of this pass's gradient (as force_pass)
         for i in prange(x.shape[0]):
-            D = dim_on.ndim
-            if near[i] > 0.0 and p[i] > 0.0:
-                renormalise_one(pgrad, pgm, rho[i] * g, D, i)
-                ir = 1.0 / rho[i]
-                d1 = (-pgrad[i, 1] * ir) if D == 3 else 0.0
-                tx, ty, tz = tangential_gradient_terms(walls, kern, x[i], -pgrad[i, 0] * ir,
-                                                       d1, 0.0, D)
-                a_out[i, 0] += tx
-                a_out[i, 1] += ty
-                if D == 3:
-                    a_out[i, 2] += tz
+            if near[i] > 0.0:
+                continue_wall_gradient(pgrad, pgm, a_out, walls, kern, x[i], rho[i], p[i], g,
+                                       dim_on.ndim, i)
     if shift.shape[0] > 0:
         w0 = kernel_w(kind, 0.0, H, kc)
         for i in prange(x.shape[0]):
