@@ -18,6 +18,12 @@ import os
 os.environ.setdefault("OMP_WAIT_POLICY", "PASSIVE")
 os.environ.setdefault("NUMBA_THREADING_LAYER_PRIORITY", "omp workqueue tbb")
 
+# before any compiled module: Numba's cache stamps a function with its own file's hash, and
+# the passes inline helpers from other modules (solver/numba_cache.py)
+from . import numba_cache  # noqa: E402
+
+numba_cache.install()
+
 from . import scenes, schemes, theory, wavegen, wavemakers  # noqa: E402
 from .scene import Absorber, FluidBlock, Physics, Plane, Scene  # noqa: E402
 from .schemes import WCSPH  # noqa: E402
