@@ -13,8 +13,13 @@
   of 5 half-second runs in each of two alternating processes per setting).
 
     python benchmarks/wall_pressure_gradient.py [--d20] [--out benchmarks/results]
+    python benchmarks/wall_pressure_gradient.py --accurate
 
 Writes wall_pressure_gradient.md. About 8 minutes on one core (add 5 for --d20).
+``--accurate`` runs only the standing-wave period at the accurate preset's resolution and
+scheme without the option (d/30, c0 = 10 sqrt(g d), cfl 0.4, alpha 0.02; issue 11's 1 % / 3 %
+targets), 2-D and the 3-D channel 4 dx wide, and writes wall_pressure_gradient_accurate.md
+(~10 minutes on one core).
 """
 import argparse
 import os
@@ -50,10 +55,15 @@ def _fast(setting):
     return dict(PRESETS["fast"]["scheme"], wall_pressure_gradient=setting)
 
 
-def standing(setting, dim, dx, width_dx=None):
+# the accurate preset's scheme without the option, pinned (sph_gym.presets: the preset takes it)
+ACCURATE = {"c0_factor": 10.0, "cfl": 0.4, "alpha": 0.02}
+
+
+def standing(setting, dim, dx, width_dx=None, base=None):
     from solver import validation
     kw = {} if width_dx is None else {"width": width_dx * dx}
-    r = validation.standing_wave(dim=dim, dx=dx, scheme={"wall_pressure_gradient": setting},
+    r = validation.standing_wave(dim=dim, dx=dx, scheme=dict(base or {},
+                                                             wall_pressure_gradient=setting),
                                  **kw)
     return r["value"] / r["reference"] - 1
 
@@ -88,6 +98,8 @@ def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__,
                                 formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--d20", action="store_true", help="the 4 dx channel at d/20 too")
+    p.add_argument("--accurate", action="store_true",
+                   help="only the standing wave at the accurate preset's d/30 and scheme")
     p.add_argument("--out", default=os.path.join(HERE, "results"))
     a = p.parse_args(argv)
     import numba
@@ -100,6 +112,21 @@ def main(argv=None):
         print(lines[-1], flush=True)
 
     pct = lambda v: f"{100 * v:+.2f} %"   # noqa: E731
+    if a.accurate:
+        dx = 0.5 / 30
+        row("standing-wave period, 2-D d/30, accurate scheme",
+            [standing(s, 2, dx, base=ACCURATE) for s in SETTINGS], pct)
+        row("standing-wave period, 3-D 4 dx wide, d/30, accurate scheme",
+            [standing(s, 3, dx, 4, base=ACCURATE) for s in SETTINGS], pct)
+        lines += ["", f"({time.perf_counter() - t_all:.0f} s in all, one thread; "
+                  "`python benchmarks/wall_pressure_gradient.py --accurate`; "
+                  "the scheme: c0 = 10 sqrt(g d), cfl 0.4, alpha 0.02, depth 0.5 m, "
+                  "the settled start)"]
+        os.makedirs(a.out, exist_ok=True)
+        with open(os.path.join(a.out, "wall_pressure_gradient_accurate.md"), "w") as f:
+            f.write("# The standing-wave period at the accurate preset, hydrostatic against "
+                    "renormalised wall continuation\n\n" + "\n".join(lines) + "\n")
+        return
     row("standing-wave period, 2-D d/10", [standing(s, 2, 0.05) for s in SETTINGS], pct)
     cases = [(0.05, 4), (0.05, 10)] + ([(0.025, 4)] if a.d20 else [])
     for dx, w in cases:

@@ -70,6 +70,11 @@ P0, N0, V0, A0, HINGE, OMEGA, ALPHA, NCOL = 0, 3, 6, 9, 12, 15, 16, 17
 LAM, PSI, THETA, GAM, PSIT = 0, 1, 2, 3, 4
 VISC_EPS = 0.01    # the artificial viscosity's 0.01 h^2 in r^2 + 0.01 h^2 (pairs and walls)
 TABLE_QUADRATURE = 2000   # quadrature points along the wall per table sample
+# the walls' continued pressure gradient is off where two planes within H are more than
+# ~11.5 degrees from square (|n_A . n_B| >= 0.2; ``hinge_weight``): without the weight a flap
+# hinge at +-27 degrees reached 5.8-6.3 % compression (bound 5 %), with it 4.3 %
+# (docs/results.md, "The flap hinge")
+HINGE_COS = 0.2
 
 # what the Numba passes get: the plane table (updated in place every step), the five wall
 # tables, and the particle spacing (the corner terms' mirror lattice)
@@ -367,6 +372,18 @@ def _near_planes(planes, x, dim, H):
 
 
 @njit(cache=True, inline="always")
+def hinge_weight(c):
+    """The walls' continued pressure gradient's weight where two planes within H meet with
+    |n_A . n_B| = c: 1 at right angles (c = 0), falling smoothly in the angle (c^2 is
+    smooth in a flap's angle through the vertical) to 0 at c >= ``HINGE_COS``."""
+    q = c / HINGE_COS
+    if q >= 1.0:
+        return 0.0
+    q = 1.0 - q * q
+    return q * q
+
+
+@njit(cache=True, inline="always")
 def tangential_gradient_terms(walls, kern, xi, d0, d1, d2, dim):
     """The ghost regions' pressure continued with a dynamic gradient as well: for each plane
     within H, ``Psit(s) (d - (d.n) n)``, where ``d = -grad p_i / rho_i - g e_z`` is the part
@@ -379,6 +396,23 @@ def tangential_gradient_terms(walls, kern, xi, d0, d1, d2, dim):
     ax = 0.0
     ay = 0.0
     az = 0.0
+    # where two planes within H meet at an angle (a flap's hinge), both continue the gradient
+    # into the wedge they share, each with its own tangential projection, and the inclined
+    # one's runs along the other's normal: the hinge particle is pressed into the corner. At
+    # right angles a horizontal gradient is normal to the vertical plane, nothing is counted
+    # twice, and the weight is exactly 1
+    c = 0.0
+    for ka in range(planes.shape[0]):
+        if not (signed_distance(planes, ka, xi, dim) < H):
+            continue
+        for kb in range(ka + 1, planes.shape[0]):
+            if signed_distance(planes, kb, xi, dim) < H:
+                c = max(c, abs(planes[ka, N0] * planes[kb, N0]
+                               + planes[ka, N0 + 1] * planes[kb, N0 + 1]
+                               + planes[ka, N0 + 2] * planes[kb, N0 + 2]))
+    wgt = hinge_weight(c)
+    if wgt == 0.0:
+        return 0.0, 0.0, 0.0
     for kp in range(planes.shape[0]):
         s = signed_distance(planes, kp, xi, dim)
         if not (s < H):
@@ -391,7 +425,7 @@ def tangential_gradient_terms(walls, kern, xi, d0, d1, d2, dim):
         ax += ps * (d0 - dn * n0)
         ay += ps * (d1 - dn * n1)
         az += ps * (d2 - dn * n2)
-    return ax, ay, az
+    return wgt * ax, wgt * ay, wgt * az
 
 
 @njit(cache=True, inline="always")

@@ -25,14 +25,16 @@ for 1.29x the solver steps. The linear absorber's WaveAbsorb-v0 return moved tow
 (-19.8 -> -12.0 %), its WaveAbsorb-v1 return did not (-7.9 -> -8.9 %; v1's reward leaves out
 the mean level, where most of v0's sensitivity was) (docs/results.md, "The absorber's d/10 gap
 split, and the sound speed").
-``accurate``: for validation runs (d/30, c0 = 10 sqrt(g d); about 80x the fast preset's 0.18
-wall s per simulated second on the wave-decay flume, session 27). The walls' renormalised
-pressure gradient (``wall_pressure_gradient="renormalised"``) would bring the narrow 3-D
-channel's standing-wave period within 2.5 % (+2.48 % against +6.70 %) and the wave three depths
-out within 3 % of Biesel (-2.3 % against -3.1 %, one gauge) for 1.01-1.07x the cost, but with
-it the flap hinge at +-27 degrees compresses 5.87 % over 30 s on the fast path (4.37 % on the
-general passes, which agree to round-off; bound 5 %), so the preset does not take it
-(docs/results.md, "A film particle's density"). The fast preset's alpha 0.005 and delta 0.05 at d/30 would take the
+``accurate``: for validation runs (d/30, c0 = 10 sqrt(g d), and since session 28 the walls'
+renormalised pressure gradient, ``wall_pressure_gradient="renormalised"``; about 80x the fast
+preset's 0.18 wall s per simulated second on the wave-decay flume, session 27). The option
+brings the narrow 3-D channel's standing-wave period within 2.5 % (+2.48 % against +6.70 %
+without) and the wave three depths out within 3 % of Biesel (-2.3 % against -3.1 %, one
+gauge) for 1.01-1.07x the cost, damps sloshing a little less and loses 2.00 % of a regular
+wave's height per wavelength (1.93 % without); it passes every long hard case since the
+continuation is off where a flap meets the floor off square (``walls.hinge_weight``: the
+flap hinge at +-27 degrees compressed 5.87 % over 30 s with it, bound 5 %; 4.12 % now)
+(docs/results.md, "The flap hinge"; "A film particle's density"). The fast preset's alpha 0.005 and delta 0.05 at d/30 would take the
 waves' loss to 1.23 %, but then a 3-D dam break and a dam break into the far wall compress
 beyond their hard-case bounds, so it keeps alpha 0.02 and delta 0.1 (docs/results.md, "The
 accurate preset's decay, split"); the waves preset's dissipation and shifting at d/20 would
@@ -67,5 +69,6 @@ PRESETS = {
     "waves": {"dx_over_depth": 1 / 10, "scheme": {"c0_factor": 7.0, "cfl": 0.8, "alpha": 0.005,
                                                    "delta": 0.05, "shifting": 1.0,
                                                    "shifting_walls": "taper"}},
-    "accurate": {"dx_over_depth": 1 / 30, "scheme": {"c0_factor": 10.0, "cfl": 0.4, "alpha": 0.02}},
+    "accurate": {"dx_over_depth": 1 / 30, "scheme": {"c0_factor": 10.0, "cfl": 0.4, "alpha": 0.02,
+                                                      "wall_pressure_gradient": "renormalised"}},
 }

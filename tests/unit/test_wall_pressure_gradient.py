@@ -138,3 +138,63 @@ def test_no_continuation_in_tension_or_spray():
     assert tense.sum() >= 4 and spray.sum() >= 4 and (first & ~quiet).sum() >= 5
     assert diff[quiet].max() < 1e-9, diff[quiet]             # (round-off)
     assert diff[first & ~quiet].min() > 0.05, diff[first & ~quiet]     # ~0.13 m/s^2 added
+
+
+def _hinge_terms(angle_deg, xi, d0=1.0):
+    """``walls.tangential_gradient_terms`` at ``xi`` in a 2-D flap wave machine with the flap
+    turned to ``angle_deg`` (the hinge at the origin) and a horizontal gradient part d0."""
+    import math
+
+    from solver.walls import N0, tangential_gradient_terms
+    sim = Simulation(scenes.wave_machine(dim=2, dx=0.03, length=1.5, paddle="flap",
+                                         scheme=OPTION))
+    planes = sim.walls.planes
+    k = sim.scene.planes.index(next(p for p in sim.scene.planes if p.name == "paddle"))
+    a = math.radians(angle_deg)
+    planes[k, N0], planes[k, N0 + 1] = math.cos(a), -math.sin(a)   # top toward +x
+    return np.array(tangential_gradient_terms(sim.walls, sim.kernel, np.asarray(xi, float),
+                                              d0, 0.0, 0.0, 2))[:2], sim
+
+
+def test_no_continuation_at_a_hinge_off_square():
+    """Where a flap meets the floor more than ~11.5 degrees from square both planes would
+    continue the gradient into the wedge they share, the flap's along the floor's normal,
+    and the hinge particle is pressed into the corner (``walls.hinge_weight``): there the
+    continuation is off, at right angles it is whole (weight exactly 1), and in between it
+    fades with the angle."""
+    from solver.walls import HINGE_COS, PSIT, table_lookup
+    near_both = [0.04, 0.015]            # within H (0.09 m) of the floor and of the flap
+    square, sim = _hinge_terms(0.0, near_both)
+    psit = table_lookup(sim.walls.tabs, PSIT, near_both[1], sim.H)
+    # at a vertical flap a horizontal gradient is normal to it: the floor's term alone
+    np.testing.assert_array_equal(square, [psit * 1.0, 0.0])
+    tilted, _ = _hinge_terms(20.0, near_both)
+    np.testing.assert_array_equal(tilted, [0.0, 0.0])
+    a = np.radians(8.0)
+    between, _ = _hinge_terms(8.0, near_both)
+    # whole: the floor's term and the flap's, Psit(s) sin a (sin a, cos a) (the tangential
+    # part of (1, 0) for the normal (cos a, -sin a)), then weighted
+    s_flap = near_both[0] * np.cos(a) - near_both[1] * np.sin(a)
+    whole = np.array([psit, 0.0]) + table_lookup(sim.walls.tabs, PSIT, s_flap, sim.H) \
+        * np.sin(a) * np.array([np.sin(a), np.cos(a)])
+    w = (1 - (np.sin(a) / HINGE_COS) ** 2) ** 2
+    assert 0.2 < w < 0.3
+    np.testing.assert_allclose(between, w * whole, rtol=1e-12)
+    far_from_flap = [0.5, 0.015]          # the floor alone: whole at any flap angle
+    np.testing.assert_array_equal(_hinge_terms(20.0, far_from_flap)[0], [psit, 0.0])
+
+
+def test_flap_hinge_holds_its_density():
+    """The long hard case's flap at +-27 degrees (d/10, the accurate preset's c0, cfl and
+    alpha) with the option, five periods sampled every 0.025 s: the bulk density within 5 %
+    (4.0-4.4 % per period measured over 20 periods on both passes; before the hinge weight
+    the peaks reached 5.1-5.6 % in the fourth period and 6.4 % later, docs/results.md)."""
+    scheme = {"c0_factor": 10.0, "cfl": 0.4, "alpha": 0.02, **OPTION}
+    sim, _ = validation._flap_large_angle(scheme)
+    rho0 = sim.scene.physics.rho0
+    worst = 0.0
+    while sim.time < 7.5 - 1e-9:
+        sim.advance(0.025)
+        dev = sim.state.rho / rho0 - 1.0
+        worst = max(worst, float(np.max(np.abs(dev[dev >= -0.05]))))
+    assert worst < 0.05, worst
