@@ -3,6 +3,7 @@ then the table of returns and normalised scores against the optimal-control boun
 also serves any WaveAbsorb-type env: ``--env sph_gym/WaveAbsorb-v1 --baseline linear_absorber``).
 
     python benchmarks/stroke_limited.py tune  [--seeds 0-19] [--gains 0.2 0.25 ...] [--env-kwargs '{"paddle": "flap"}']
+        [--env sph_gym/WaveAbsorb-v1]
     python benchmarks/stroke_limited.py speed [--threads 1]
     python benchmarks/stroke_limited.py plot  [--seed 1000] [--model runs/.../best_model.zip]
     python benchmarks/stroke_limited.py table [--episodes 30] [--seed 1000] [--backend linear sph]
@@ -20,7 +21,9 @@ backends' returns on the same episode beside them (how far the model is from SPH
 ``table``: on the held-out seeds, per backend (and SPH resolution): the bound (linear model),
 the bound's motion played open loop, the model-predictive controller (``agents.mpc``), the tuned absorber, the linear absorber, zero, and any
 ``--model`` (SB3 zip; its folder's config.json says its wrapper): mean return with its 95 %
-interval, and the normalised score s = (R - R_tuned) / (R_bound - R_tuned) per seed, paired.
+interval, and the normalised score s = (R - R_tuned) / (R_bound - R_tuned) per seed, paired,
+beside s of the means with a paired bootstrap interval (``pooled_s``: per-seed s is
+ill-conditioned where a seed's bound is close to its baseline) and the seeds above the baseline.
 Writes stroke_limited_<backend>_<d>.csv and appends to stroke_limited.md.
 """
 import argparse
@@ -42,6 +45,20 @@ def ci(x):
     if len(x) < 2:
         return float(x.mean()), float("nan")
     return float(x.mean()), float(stats.t.ppf(0.975, len(x) - 1) * x.std(ddof=1) / math.sqrt(len(x)))
+
+
+def pooled_s(r, rt, rb, n_boot=4000):
+    """s of the means, (mean R - mean R_base) / (mean R_bound - mean R_base), and its paired
+    bootstrap 95 % interval over the seeds (resampling episodes, fixed generator). Per-seed s
+    is ill-conditioned where an episode's bound is close to its baseline's return (WaveAbsorb:
+    a seed whose absorber is nearly optimal gives s of +-100); the pooled one is not."""
+    r, rt, rb = (np.asarray(v, float) for v in (r, rt, rb))
+    value = float((r.mean() - rt.mean()) / (rb.mean() - rt.mean()))
+    rng = np.random.default_rng(0)
+    idx = rng.integers(0, len(r), size=(n_boot, len(r)))
+    boot = (r[idx].mean(1) - rt[idx].mean(1)) / (rb[idx].mean(1) - rt[idx].mean(1))
+    lo, hi = np.quantile(boot, [0.025, 0.975])
+    return value, float(lo), float(hi)
 
 
 def seeds_arg(s):
@@ -68,6 +85,7 @@ def make(backend, d_over_dx=None):
 def tune(args):
     from agents.baselines import Awas, rollout
     ENV_KWARGS.update(json.loads(args.env_kwargs))
+    TABLE.update(env=args.env)
     env = make("linear")
     sq = math.sqrt(9.81 / 0.3)
     gains = args.gains
@@ -78,7 +96,7 @@ def tune(args):
         for tau in taus:
             pol = Awas(env, gain=g * sq, drift_time=tau)
             grid[(g, tau)] = float(np.mean([rollout(env, pol, seed=s)[0] for s in args.seeds]))
-    print(f"mean return on seeds {args.seeds[0]}-{args.seeds[-1]} (linear backend"
+    print(f"{args.env}: mean return on seeds {args.seeds[0]}-{args.seeds[-1]} (linear backend"
           f"{', ' + args.env_kwargs if ENV_KWARGS else ''}), {time.perf_counter() - t0:.0f} s")
     print("gain_factor \\ drift_time | " + " | ".join(f"{t:g}" for t in taus))
     for g in gains:
@@ -178,15 +196,18 @@ def table(args):
             Rt = np.array(R[base])
             label = backend if dd is None else f"sph d/{dd}"
             md.append(f"\n### {label} ({wall:.0f} s)\n")
-            md.append(f"| policy | return (mean ± 95 %) | s vs {base} (mean ± 95 %) |")
-            md.append("|---|---|---|")
+            md.append(f"| policy | return (mean ± 95 %) | s vs {base} per seed (mean ± 95 %) "
+                      f"| s of the means [95 % bootstrap] | seeds above {base} |")
+            md.append("|---|---|---|---|---|")
             m, h = ci(Rb)
-            md.append(f"| bound (linear model) | {m:.2f} ± {h:.2f} | 1 |")
+            md.append(f"| bound (linear model) | {m:.2f} ± {h:.2f} | 1 | 1 | |")
             for name, r in R.items():
                 r = np.asarray(r)
                 m, h = ci(r)
                 sm, sh = ci((r - Rt) / (Rb - Rt))
-                md.append(f"| {name} | {m:.2f} ± {h:.2f} | {sm:.3f} ± {sh:.3f} |")
+                pv, plo, phi = pooled_s(r, Rt, Rb)
+                md.append(f"| {name} | {m:.2f} ± {h:.2f} | {sm:.3f} ± {sh:.3f} | {pv:.3f} "
+                          f"[{plo:.3f}, {phi:.3f}] | {int(np.sum(r > Rt))} of {len(r)} |")
             tag = backend if dd is None else f"sph_{dd}"
             with open(os.path.join(args.out, f"stroke_limited_{tag}.json"), "w") as f:
                 json.dump({"env": TABLE["env"], "env_kwargs": ENV_KWARGS, "seeds": seeds}, f)
@@ -270,6 +291,7 @@ def main(argv=None):
     t.add_argument("--gains", type=float, nargs="+", default=[0.2, 0.25, 0.3, 0.35, 0.4, 0.45, 0.5, 0.6],
                    help="gain factors (of sqrt(g/d), in the wall's still-water-level speed)")
     t.add_argument("--env-kwargs", default="{}", help='JSON env kwargs, e.g. \'{"paddle": "flap"}\'')
+    t.add_argument("--env", default=ENV_ID, help="a WaveAbsorb-type env id")
     sp_ = sub.add_parser("speed")
     sp_.add_argument("--threads", type=int, default=1)
     pl = sub.add_parser("plot")

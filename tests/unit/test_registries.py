@@ -52,6 +52,12 @@ def test_env_ids_and_baselines_from_one_list():
         assert all(b in BASELINES for b in baseline_names(env_id))
         assert baseline_names(f"sph_gym:{env_id}") == baseline_names(env_id)
     assert set(ALGOS) == {"ppo", "sac", "td3"}
+    # a tuned baseline an env lists has its tuned settings
+    from agents.registry import TUNED_BASELINES
+    for env_id, names in ENV_BASELINES.items():
+        for name in names:
+            if name.startswith("tuned_"):
+                assert name in TUNED_BASELINES.get(env_id, {}), (env_id, name)
     with pytest.raises(ValueError, match="no baselines"):
         baseline_names("sph_gym/Nope-v0")
 
