@@ -4,7 +4,9 @@ preset's c0, cfl and alpha, without and with the walls' renormalised pressure gr
 it on the fast and on the general passes, which agree to round-off), the bulk density error
 (particles not more than 5 % below rho0) sampled every 0.025 s instead of the suite's 0.15 s,
 and its maximum over each 1.5 s period. The suite's single maximum over 30 s is an extreme
-value that round-off moves by a point; the per-period maxima show the distribution.
+value that round-off moves by a point; the per-period maxima show the distribution. (The
+0.15 s column samples this run at the suite's interval; its trajectory is not the suite's,
+whose advance steps differ.)
 
     python benchmarks/flap_hinge.py [--seconds 30] [--threads 1] [--out benchmarks/results]
 
@@ -51,7 +53,7 @@ def main(argv=None):
     a = p.parse_args(argv)
     import numba
     numba.set_num_threads(a.threads)
-    lines = ["| case | max, every 0.025 s | suite's samples (every 0.15 s) | per-period maxima: "
+    lines = ["| case | max, every 0.025 s | max, every 0.15 s of this run | per-period maxima: "
              "median / 90 % / max | periods above 5 % | wall s |", "|---|---|---|---|---|---|"]
     peaks_all = []
     for name, scheme, fast in CASES:

@@ -13,7 +13,9 @@ once, and a cache is never read against other sources than it was built from.
 ``NUMBA_CACHE_DIR`` if set, else the module's ``__pycache__``, else the user-wide cache -- with
 the package stamp); functions outside ``root`` keep Numba's behaviour. ``solver/__init__.py``
 installs it for the solver before any compiled module is imported. A user's
-``NUMBA_CACHE_LOCATOR_CLASSES`` overrides Numba's list and so this one too.
+``NUMBA_CACHE_LOCATOR_CLASSES`` overrides Numba's list and so this one too. A compiled
+function outside the package that calls into it (a test's helper) keeps Numba's per-file
+stamp: such a function should not be cached.
 """
 import functools
 import hashlib
@@ -67,6 +69,8 @@ def _locators(root):
         package_root = root
 
         def get_source_stamp(self):
+            if not _sources(self.package_root):      # a frozen app: Numba's own stamp
+                return super().get_source_stamp()
             return package_stamp(self.package_root)
 
         @classmethod

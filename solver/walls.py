@@ -75,6 +75,9 @@ TABLE_QUADRATURE = 2000   # quadrature points along the wall per table sample
 # hinge at +-27 degrees reached 5.8-6.3 % compression (bound 5 %), with it 4.3 %
 # (docs/results.md, "The flap hinge")
 HINGE_COS = 0.2
+# two planes whose normals are more than ~154 degrees apart face each other across the fluid
+# (a channel's side walls, a short tank's ends): no hinge
+FACING_COS = -0.9
 
 # what the Numba passes get: the plane table (updated in place every step), the five wall
 # tables, and the particle spacing (the corner terms' mirror lattice)
@@ -375,7 +378,9 @@ def _near_planes(planes, x, dim, H):
 def hinge_weight(c):
     """The walls' continued pressure gradient's weight where two planes within H meet with
     |n_A . n_B| = c: 1 at right angles (c = 0), falling smoothly in the angle (c^2 is
-    smooth in a flap's angle through the vertical) to 0 at c >= ``HINGE_COS``."""
+    smooth in a flap's angle through the vertical) to 0 at c >= ``HINGE_COS``. Smooth in
+    the angle, not in space: at s = H from the second plane the first plane's term steps
+    from whole to w."""
     q = c / HINGE_COS
     if q >= 1.0:
         return 0.0
@@ -399,17 +404,20 @@ def tangential_gradient_terms(walls, kern, xi, d0, d1, d2, dim):
     # where two planes within H meet at an angle (a flap's hinge), both continue the gradient
     # into the wedge they share, each with its own tangential projection, and the inclined
     # one's runs along the other's normal: the hinge particle is pressed into the corner. At
-    # right angles a horizontal gradient is normal to the vertical plane, nothing is counted
-    # twice, and the weight is exactly 1
+    # right angles a horizontal gradient is normal to the vertical plane (in 3-D, along the
+    # edge), no push into the corner arises, and the weight is exactly 1. Planes that face
+    # each other across the fluid (a narrow channel's side walls: n_A . n_B = -1) share no
+    # wedge and do not count
     c = 0.0
     for ka in range(planes.shape[0]):
         if not (signed_distance(planes, ka, xi, dim) < H):
             continue
         for kb in range(ka + 1, planes.shape[0]):
             if signed_distance(planes, kb, xi, dim) < H:
-                c = max(c, abs(planes[ka, N0] * planes[kb, N0]
-                               + planes[ka, N0 + 1] * planes[kb, N0 + 1]
-                               + planes[ka, N0 + 2] * planes[kb, N0 + 2]))
+                nn = (planes[ka, N0] * planes[kb, N0] + planes[ka, N0 + 1] * planes[kb, N0 + 1]
+                      + planes[ka, N0 + 2] * planes[kb, N0 + 2])
+                if nn > FACING_COS:
+                    c = max(c, abs(nn))
     wgt = hinge_weight(c)
     if wgt == 0.0:
         return 0.0, 0.0, 0.0

@@ -175,8 +175,10 @@ class WCSPH(SchemeSettings):
         in a still d/10 tank) and at the floor's corners (+0.27), and continuing it tripled
         sloshing mode 1's damping (docs/results.md, "The walls' horizontal pressure
         gradient"). It leaves a particle in tension or detached (p <= 0) alone: there its
-        gradient is noise (docs/results.md, "A film particle's density").
-        Costs one more accumulation in the force pass, and runs the general passes.
+        gradient is noise (docs/results.md, "A film particle's density"), and where two
+        planes meet off square (a flap's hinge; ``walls.hinge_weight``: there both planes
+        continued it into the wedge they share, docs/results.md "The flap hinge"). Costs one
+        more accumulation in the force pass, on the fast path too (1.01-1.07x).
     riemann_floor : float
         A linear floor under the limiter, beta >= ``riemann_floor`` c0 (0-1; default 0, the
         limiter of Zhang et al.): the quadratic dissipation alone leaves particle-scale

@@ -11,7 +11,9 @@ from solver.walls import plane_terms
 from sph_gym.presets import PRESETS
 
 
-@njit(cache=True)
+# not cached: it inlines walls.plane_terms, and outside the solver package Numba would stamp
+# its cache with this file's hash alone (solver/numba_cache.py)
+@njit
 def _wall_force(x, v, rho, pr2, p, walls, kern, g, visc, dim):
     f = np.zeros(3)
     for i in range(x.shape[0]):

@@ -184,11 +184,33 @@ def test_no_continuation_at_a_hinge_off_square():
     np.testing.assert_array_equal(_hinge_terms(20.0, far_from_flap)[0], [psit, 0.0])
 
 
+def test_facing_walls_are_no_hinge():
+    """A 3-D channel 4 dx wide (narrower than 2 H): a particle within H of both side walls and
+    the floor gets each plane's whole term (the side walls face each other, n_A . n_B = -1,
+    and share no wedge; an independent review found a first version turning the continuation
+    off there, which changed the narrow channel's period)."""
+    from solver.walls import PSIT, table_lookup, tangential_gradient_terms
+    dx = 0.05
+    sim = Simulation(scenes.hydrostatic_tank(dim=3, dx=dx, length=1.0, depth=0.5, width=4 * dx,
+                                             scheme=OPTION))
+    xi = np.array([0.5, 1.5 * dx, 0.5 * dx])        # within H of both side walls and the floor
+    d = (0.3, 0.7, 0.0)                              # a horizontal gradient part
+    got = np.array(tangential_gradient_terms(sim.walls, sim.kernel, xi, *d, 3))
+    tab = sim.walls.tabs
+    ps = lambda s: table_lookup(tab, PSIT, s, sim.H)   # noqa: E731
+    # floor (normal z): both horizontal components; side walls (normal +-y): the x component
+    want = np.array([(ps(0.5 * dx) + ps(1.5 * dx) + ps(2.5 * dx)) * d[0], ps(0.5 * dx) * d[1],
+                     0.0])
+    np.testing.assert_allclose(got, want, rtol=1e-12)
+
+
 def test_flap_hinge_holds_its_density():
     """The long hard case's flap at +-27 degrees (d/10, the accurate preset's c0, cfl and
     alpha) with the option, five periods sampled every 0.025 s: the bulk density within 5 %
     (4.0-4.4 % per period measured over 20 periods on both passes; before the hinge weight
-    the peaks reached 5.1-5.6 % in the fourth period and 6.4 % later, docs/results.md)."""
+    the peaks reached 5.1-5.6 % in the fourth period and up to 6.3 % later, docs/results.md).
+    A mutation making the weight 1 failed it at 5.10 %: a thin margin, the hinge's tail is a
+    rare event."""
     scheme = {"c0_factor": 10.0, "cfl": 0.4, "alpha": 0.02, **OPTION}
     sim, _ = validation._flap_large_angle(scheme)
     rho0 = sim.scene.physics.rho0
