@@ -6,6 +6,7 @@ also serves any WaveAbsorb-type env: ``--env sph_gym/WaveAbsorb-v1 --baseline li
         [--env sph_gym/WaveAbsorb-v1]
     python benchmarks/stroke_limited.py speed [--threads 1]
     python benchmarks/stroke_limited.py plot  [--seed 1000] [--model runs/.../best_model.zip]
+    python benchmarks/stroke_limited.py summary CSV [CSV ...] [--baseline tuned_absorber] [--first N]
     python benchmarks/stroke_limited.py table [--episodes 30] [--seed 1000] [--backend linear sph]
         [--d-over-dx 10] [--model runs/.../best_model.zip ...] [--out benchmarks/results]
         [--policies NAME ...] [--bounds-from benchmarks/results/stroke_limited_linear.csv]
@@ -25,6 +26,8 @@ interval, and the normalised score s = (R - R_tuned) / (R_bound - R_tuned) per s
 beside s of the means with a paired bootstrap interval (``pooled_s``: per-seed s is
 ill-conditioned where a seed's bound is close to its baseline) and the seeds above the baseline.
 Writes stroke_limited_<backend>_<d>.csv and appends to stroke_limited.md.
+``summary``: from table CSVs, each policy's paired gain over the baseline with its 95 %
+interval, the seeds above it and s of the means.
 """
 import argparse
 import csv
@@ -283,6 +286,33 @@ def plot(args):
     print(f"wrote {args.png}")
 
 
+def summary(args):
+    """Paired figures from table CSVs (one or more; the baseline column in each): per policy
+    the gain over the baseline (paired mean ± 95 %, and as a fraction of the baseline's mean
+    return), the seeds above it, and s of the means against the CSV's bound column."""
+    for path in args.csv:
+        with open(path) as f:
+            rows = list(csv.DictReader(f))[:args.first]
+        cols = [k for k in rows[0] if k not in ("seed", "bound")]
+        if args.baseline not in cols:
+            raise SystemExit(f"{path} has no column {args.baseline!r} (it has {cols})")
+        rt = np.array([float(r[args.baseline]) for r in rows])
+        rb = np.array([float(r["bound"]) for r in rows])
+        print(f"\n{path} ({len(rows)} seeds {rows[0]['seed']}-{rows[-1]['seed']}; baseline "
+              f"{args.baseline} {rt.mean():.3f})")
+        print(f"| policy | return | gain over {args.baseline} (paired, ± 95 %) | seeds above | "
+              f"s of the means [95 % bootstrap] |")
+        print("|---|---|---|---|---|")
+        for k in cols:
+            if k == args.baseline:
+                continue
+            r = np.array([float(x[k]) for x in rows])
+            m, h = ci(r - rt)
+            pv, plo, phi = pooled_s(r, rt, rb)
+            print(f"| {k} | {r.mean():.3f} | {m:+.3f} ± {h:.3f} ({100 * m / abs(rt.mean()):+.1f} %) "
+                  f"| {int(np.sum(r > rt))} of {len(r)} | {pv:.3f} [{plo:.3f}, {phi:.3f}] |")
+
+
 def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     sub = p.add_subparsers(dest="cmd", required=True)
@@ -315,8 +345,12 @@ def main(argv=None):
     b.add_argument("--policies", nargs="*", default=None,
                    help="run only these scripted ones (names as in the table: 'best commands', mpc, "
                         "linear_absorber, zero); the tuned absorber and --model always run")
+    sm = sub.add_parser("summary", help="paired gains and pooled s from table CSVs")
+    sm.add_argument("csv", nargs="+")
+    sm.add_argument("--baseline", default="tuned_absorber")
+    sm.add_argument("--first", type=int, default=None, help="only each CSV's first N seeds")
     args = p.parse_args(argv)
-    {"tune": tune, "speed": speed, "table": table, "plot": plot}[args.cmd](args)
+    {"tune": tune, "speed": speed, "table": table, "plot": plot, "summary": summary}[args.cmd](args)
 
 
 if __name__ == "__main__":
