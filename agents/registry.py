@@ -15,7 +15,7 @@ RLLIB_ALGOS = {"ppo": "PPOConfig", "sac": "SACConfig"}
 
 ENV_BASELINES = {
     "sph_gym/WaveMachine-v0": ("tuned_biesel", "biesel_sine", "zero"),
-    "sph_gym/WaveAbsorb-v0": ("linear_absorber", "zero"),
+    "sph_gym/WaveAbsorb-v0": ("tuned_absorber", "linear_absorber", "zero"),
     "sph_gym/WaveAbsorb-v1": ("tuned_absorber", "linear_absorber", "zero"),
     "sph_gym/StrokeLimitedAbsorb-v0": ("tuned_absorber", "linear_absorber", "zero"),
 }
@@ -24,10 +24,13 @@ ENV_BASELINES = {
 # (docs/results.md, "The stroke-limited absorber" and "Strong baselines"):
 # StrokeLimitedAbsorb-v0 on seeds 0-19 of the linear backend (python benchmarks/stroke_limited.py
 # tune); WaveAbsorb-v1 the same way (--env sph_gym/WaveAbsorb-v1: gain 0.9 sqrt(g/d) without
-# re-centring -13.82 against the classic absorber's -13.96, session 28); WaveMachine-v0 on
+# re-centring -13.82 against the classic absorber's -13.96, session 28), and WaveAbsorb-v0 (gain
+# 0.8 sqrt(g/d), re-centring over 3 s: -15.05 against -15.44; v0's reward counts the mean
+# level the wall's offset raises, which re-centring lowers); WaveMachine-v0 on
 # seeds 0-9 in SPH (python benchmarks/tune_biesel.py)
 TUNED_BASELINES = {
     "sph_gym/StrokeLimitedAbsorb-v0": {"tuned_absorber": {"gain_factor": 0.35, "drift_time": 4.0}},
+    "sph_gym/WaveAbsorb-v0": {"tuned_absorber": {"gain_factor": 0.8, "drift_time": 3.0}},
     "sph_gym/WaveAbsorb-v1": {"tuned_absorber": {"gain_factor": 0.9, "drift_time": 0.0}},
     "sph_gym/WaveMachine-v0": {"tuned_biesel": {"ramp_periods": 0.25, "stroke_factor": 1.04}},
 }
