@@ -21,7 +21,8 @@ ENV_BASELINES = {
 }
 
 # baselines whose settings were tuned per environment on seeds apart from the evaluations'
-# (docs/results.md, "The stroke-limited absorber" and "Strong baselines"):
+# (docs/results.md, "The stroke-limited absorber", "WaveAbsorb-v1's table" and, for
+# WaveMachine-v0, "The absorber's d/10 gap split, and the sound speed"):
 # StrokeLimitedAbsorb-v0 on seeds 0-19 of the linear backend (python benchmarks/stroke_limited.py
 # tune); WaveAbsorb-v1 the same way (--env sph_gym/WaveAbsorb-v1: gain 0.9 sqrt(g/d) without
 # re-centring -13.82 against the classic absorber's -13.96, session 28), and WaveAbsorb-v0 (gain

@@ -26,12 +26,13 @@ for 1.29x the solver steps. The linear absorber's WaveAbsorb-v0 return moved tow
 the mean level, where most of v0's sensitivity was) (docs/results.md, "The absorber's d/10 gap
 split, and the sound speed").
 ``accurate``: for validation runs (d/30, c0 = 10 sqrt(g d), and since session 28 the walls'
-renormalised pressure gradient, ``wall_pressure_gradient="renormalised"``; about 80x the fast
-preset's 0.18 wall s per simulated second on the wave-decay flume, session 27). The option
-brings the narrow 3-D channel's standing-wave period within 2.5 % (+2.48 % against +6.70 %
-without) and the wave three depths out within 3 % of Biesel (-2.3 % against -3.1 %, one
-gauge) for 1.01-1.07x the cost, damps sloshing a little less and loses 2.00 % of a regular
-wave's height per wavelength (1.93 % without); it passes every long hard case since the
+renormalised pressure gradient, ``wall_pressure_gradient="renormalised"``; without the option
+about 80x the fast preset's 0.18 wall s per simulated second on the wave-decay flume, session
+27, and the option costs 1.01-1.07x that). The option brings the narrow 3-D channel's
+standing-wave period within 2.5 % (+2.48 % against +6.70 % without) and the wave three depths
+out within 3 % of Biesel (-2.3 % against -3.1 %, one gauge, which scatters by +-1.5 %),
+damps sloshing the same within the measurement's scatter and loses 2.00 % of a regular wave's
+height per wavelength (1.93 % without); it passes every long hard case since the
 continuation is off where a flap meets the floor off square (``walls.hinge_weight``: the
 flap hinge at +-27 degrees compressed 5.87 % over 30 s with it, bound 5 %; 4.12 % now)
 (docs/results.md, "The flap hinge"; "A film particle's density"). The fast preset's alpha 0.005 and delta 0.05 at d/30 would take the

@@ -207,7 +207,8 @@ def test_facing_walls_are_no_hinge():
 def test_flap_hinge_holds_its_density():
     """The long hard case's flap at +-27 degrees (d/10, the accurate preset's c0, cfl and
     alpha) with the option, five periods sampled every 0.025 s: the bulk density within 5 %
-    (4.0-4.4 % per period measured over 20 periods on both passes; before the hinge weight
+    (per-period maxima 3.6-4.4 % after the first period over 20 periods on both passes,
+    benchmarks/results/flap_hinge.md; before the hinge weight
     the peaks reached 5.1-5.6 % in the fourth period and up to 6.3 % later, docs/results.md).
     A mutation making the weight 1 failed it at 5.10 %: a thin margin, the hinge's tail is a
     rare event."""
