@@ -184,8 +184,15 @@ def test_linear_backend_refusals():
         gym.make("sph_gym/WaveAbsorb-v0", backend="linear", threads=1)
     with pytest.raises(ValueError, match="needs backend='linear'"):
         gym.make("sph_gym/StrokeLimitedAbsorb-v0", reward="modal_energy")
+    # a baseline without tuned settings for the env is refused by name (WaveMachine-v0 has a
+    # tuned Biesel sine, no tuned absorber); WaveAbsorb-v0 has its own since session 28
+    from types import SimpleNamespace
+
+    from agents.registry import tuned_settings
     with pytest.raises(ValueError, match="tuned settings"):
-        TunedAbsorber(gym.make("sph_gym/WaveAbsorb-v0", backend="linear"))
+        tuned_settings(SimpleNamespace(spec=SimpleNamespace(id="sph_gym/WaveMachine-v0")),
+                       "tuned_absorber")
+    assert TunedAbsorber(gym.make("sph_gym/WaveAbsorb-v0", backend="linear")).gain_factor == 0.8
 
 
 def _short(**kw):
