@@ -18,6 +18,7 @@ ENV_BASELINES = {
     "sph_gym/WaveAbsorb-v0": ("tuned_absorber", "linear_absorber", "zero"),
     "sph_gym/WaveAbsorb-v1": ("tuned_absorber", "linear_absorber", "zero"),
     "sph_gym/StrokeLimitedAbsorb-v0": ("tuned_absorber", "linear_absorber", "zero"),
+    "sph_gym/ReflectAbsorb-v0": ("tuned_absorber", "awas", "linear_absorber", "zero"),
 }
 
 # baselines whose settings were tuned per environment on seeds apart from the evaluations'
@@ -28,12 +29,16 @@ ENV_BASELINES = {
 # re-centring -13.82 against the classic absorber's -13.96, session 28), and WaveAbsorb-v0 (gain
 # 0.8 sqrt(g/d), re-centring over 3 s: -15.05 against -15.44; v0's reward counts the mean
 # level the wall's offset raises, which re-centring lowers); WaveMachine-v0 on
-# seeds 0-9 in SPH (python benchmarks/tune_biesel.py)
+# seeds 0-9 in SPH (python benchmarks/tune_biesel.py); ReflectAbsorb-v0 on seeds 0-9 in SPH at
+# d/10 (python benchmarks/reflect_absorb.py tune: gain 0.5 sqrt(g/d) without re-centring,
+# -42.08, against the classic absorber's -67.37 and AWAS's at 0.6 of its period-tuned gain
+# -44.49; 0.4 -50.50, 0.6 -45.47)
 TUNED_BASELINES = {
     "sph_gym/StrokeLimitedAbsorb-v0": {"tuned_absorber": {"gain_factor": 0.35, "drift_time": 4.0}},
     "sph_gym/WaveAbsorb-v0": {"tuned_absorber": {"gain_factor": 0.8, "drift_time": 3.0}},
     "sph_gym/WaveAbsorb-v1": {"tuned_absorber": {"gain_factor": 0.9, "drift_time": 0.0}},
     "sph_gym/WaveMachine-v0": {"tuned_biesel": {"ramp_periods": 0.25, "stroke_factor": 1.04}},
+    "sph_gym/ReflectAbsorb-v0": {"tuned_absorber": {"gain_factor": 0.5, "drift_time": 0.0}},
 }
 
 

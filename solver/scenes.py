@@ -262,7 +262,9 @@ def wave_machine(dim=2, dx=None, depth=None, length=None, paddle="piston", perio
     default 2, 3 and 4 depths from the paddle. far_paddle: ``(stroke, period, start)`` puts a
     sine piston (stroke m, period s, at rest until ``start`` s) in place of the far wall,
     sending waves toward x = 0 (requires ``absorber=False``); or a dict ``{"motion":
-    "jonswap", "start": s, ...}`` with any wave motion below and its settings.
+    "jonswap", "start": s, ...}`` with any wave motion below and its settings, and
+    optionally ``"absorption"`` (True or a dict, as ``absorption`` below): the far paddle then
+    generates with active absorption (it takes out the waves that come back to it).
 
     Wave motions (``solver.wavegen``; each takes ``ramp`` and the settings listed, nothing
     else):
@@ -450,6 +452,7 @@ def _far_paddle(spec, depth, g):
         period = spec.pop("period", 1.0)
         stroke = spec.pop("stroke", None)
         ramp = spec.pop("ramp", None)
+        absorption = spec.pop("absorption", None)
         bad = sorted(set(spec) - set(_WAVE_KEYS[motion]))
         if bad:
             raise ValueError(f"far_paddle motion={motion!r} takes no {', '.join(bad)}")
@@ -458,7 +461,15 @@ def _far_paddle(spec, depth, g):
         if "tp" in spec:
             period = spec["tp"]
         check_range("far_paddle period", period, 0.1, 60)
-        return _wave_signal(motion, "piston", depth, period, stroke or 0.0, ramp, start, spec, g)
+        signal = _wave_signal(motion, "piston", depth, period, stroke or 0.0, ramp, start, spec, g)
+        if absorption is None or absorption is False:
+            return signal
+        # an absorbing generator (AWAS, wavegen.Absorbing): it makes the signal's waves and
+        # takes out what comes back, so the tank between it and the x = 0 wall does not
+        # resonate; it reads the surface in front of its own face
+        mot, _ = _absorbing(absorption, signal, wavemakers.get("piston"), "piston", depth,
+                            period, None, None, None, g)
+        return mot
     try:
         f_stroke, f_period, f_start = (float(c) for c in spec)
     except (TypeError, ValueError):

@@ -450,12 +450,23 @@ class Absorbing(Commanded):
         if t < self._next - 1e-12:
             return
         self._next = t + self.control_dt
+        if self.target is not None and t < self.target.start - 1e-12:
+            # before the target starts (a scene's settling) the paddle holds still and the
+            # still level is taken when it starts: absorbing the start lattice's settling
+            # would walk the paddle to the end of its stroke before the first wave
+            self._level = None
+            self.command(0.0, self.control_dt)
+            return
         from .diagnostics import column_heights, wall_extent
-        x_face = wall_extent(sim)[0]
+        from .walls import N0
+        # the paddle's face and the side the water is on: a paddle at x = 0 faces +x, a far
+        # paddle (the far wall's plane) faces -x and its gauge lies at smaller x
+        facing = 1.0 if sim.walls.planes[plane, N0] > 0 else -1.0
+        x_face = wall_extent(sim)[0 if facing > 0 else 1]
         dxp = sim.scene.dx
         off = (GAUGE_DEPTHS.get(self.paddle, 0.0) * self.depth if self.gauge_dx is None
                else self.gauge_dx * dxp)
-        h = float(column_heights(sim, [x_face + off], self.gauge_width_dx * dxp)[0])
+        h = float(column_heights(sim, [x_face + facing * off], self.gauge_width_dx * dxp)[0])
         if self._level is None:
             self._level = self._level2 = h
             self._xerr = 0.0

@@ -18,6 +18,7 @@ ENVS = {
     "sph_gym/WaveAbsorb-v0": "sph_gym.envs.wave_absorb:WaveAbsorbEnv",
     "sph_gym/WaveAbsorb-v1": "sph_gym.envs.wave_absorb:WaveAbsorbEnv",
     "sph_gym/StrokeLimitedAbsorb-v0": "sph_gym.envs.wave_absorb:StrokeLimitedAbsorbEnv",
+    "sph_gym/ReflectAbsorb-v0": "sph_gym.envs.wave_absorb:ReflectAbsorbEnv",
 }
 # versions of a task that differ in their defaults only: id -> kwargs
 ENV_KWARGS = {

@@ -241,3 +241,116 @@ def normalised_score(R, R_baseline, R_bound):
     if not gap > 0:
         raise ValueError(f"the bound ({R_bound}) must exceed the baseline's return ({R_baseline})")
     return (R - R_baseline) / gap
+
+
+class ReflectionReference:
+    """The result of ``steady_reflection_reference``: ``ratio`` (the least steady reflected
+    energy over a_i^2), ``motion`` (the optimal periodic SWL displacement, m, at ``n`` samples
+    of a period), ``first_harmonic`` (its complex amplitude at w, m), ``status``, and from
+    ``reflection_reference`` also ``value`` (the episode's reference return, -ratio per
+    counted step) and ``counted_steps``."""
+
+    def __init__(self, **kw):
+        self.__dict__.update(kw)
+
+    def __repr__(self):
+        return f"ReflectionReference(ratio={self.ratio:.4f}, status={self.status!r})"
+
+
+def steady_reflection_reference(period, height, depth, max_stroke, max_speed=None,
+                                max_accel=None, paddle="piston", n=128, g=None):
+    """The best steady state of a wall absorbing regular waves (``period`` s, ``height`` m)
+    within its limits, in linear theory: over periodic SWL displacements X(t) with
+    |X| <= max_stroke, |dX/dt| <= max_speed, |d2X/dt2| <= max_accel (finite differences at n
+    samples a period), minimise the waves it sends away,
+
+        J = |a_i + m_1 X_1|^2 + sum_{j >= 2} |m_j X_j|^2,   ratio = J / a_i^2,
+
+    X_j the motion's complex amplitude at the j-th harmonic, m_j = H/S of the wavemaker at
+    k_j d (Biesel; the amplitude of the free wave a displacement of unit amplitude makes),
+    a_i = height / 2 (a still wall reflects the incident wave whole; its phase is free in the
+    steady state, so a_i is taken real). The harmonics are what the reflected reward's
+    separation and residual count. A convex QP (Clarabel). Every steady periodic motion the
+    wall can make is feasible (the constraints at n samples are a relaxation of the
+    continuous ones), so in linear theory ``ratio`` bounds the steady reflected energy of any
+    controller; an episode also has the start-up, and SPH is not linear theory, so there it
+    is a reference."""
+    from solver import theory, wavemakers
+    from solver.checks import check_int, check_range
+    g = theory.G if g is None else g
+    check_range("period", period, 0.1, 60)
+    check_range("height", height, 0, lo_open=True)
+    check_range("depth", depth, 0, lo_open=True)
+    check_range("max_stroke", max_stroke, 0, lo_open=True)
+    check_int("n", n, 8, 4096)
+    if n % 2:
+        raise ValueError(f"n must be even (the Nyquist harmonic is one real row), got {n}")
+    clarabel = _require_clarabel()
+    import scipy.sparse as sp
+    wm = wavemakers.get(paddle)
+    a = 0.5 * float(height)
+    h = period / n
+    th = 2 * math.pi * np.arange(n) / n
+    rows, target = [], []
+    for j in range(1, n // 2 + 1):
+        # deep water beyond k d = 20 (the transfer has reached its limit; cosh overflows)
+        kd = min(theory.wavenumber(period / j, depth, g) * depth, 20.0)
+        m = wm.transfer(kd)
+        if j < n // 2:
+            rows += [m * 2.0 / n * np.cos(j * th), m * 2.0 / n * np.sin(j * th)]
+            target += [a if j == 1 else 0.0, 0.0]
+        else:              # Nyquist: one real amplitude
+            rows.append(m / n * np.cos(j * th))
+            target.append(0.0)
+    M = np.array(rows)
+    e = np.array(target)
+    P = sp.csc_matrix(2.0 * M.T @ M)
+    q = 2.0 * M.T @ e
+    eye = sp.identity(n, format="csc")
+    cons, lims = [eye, -eye], [np.full(n, max_stroke)] * 2
+    D1 = (sp.eye(n, k=1, format="csc") - eye).tolil()
+    D1[n - 1, 0] = 1.0                                  # periodic
+    D1 = D1.tocsc()
+    if max_speed is not None:
+        check_range("max_speed", max_speed, 0, lo_open=True)
+        cons += [D1, -D1]
+        lims += [np.full(n, max_speed * h)] * 2
+    if max_accel is not None:
+        check_range("max_accel", max_accel, 0, lo_open=True)
+        D2 = (D1 @ (-D1.T)).tocsc()                     # x_{j+1} - 2 x_j + x_{j-1}
+        cons += [D2, -D2]
+        lims += [np.full(n, max_accel * h * h)] * 2
+    A = sp.vstack(cons, format="csc")
+    b = np.concatenate(lims)
+    settings = clarabel.DefaultSettings()
+    settings.verbose = False
+    settings.tol_gap_abs = settings.tol_gap_rel = 1e-10
+    settings.tol_feas = 1e-10
+    sol = clarabel.DefaultSolver(P, q, A, b, [clarabel.NonnegativeConeT(A.shape[0])],
+                                 settings).solve()
+    status = str(sol.status)
+    if "Solved" not in status:
+        raise RuntimeError(f"the reflection reference's QP was not solved: {status}")
+    x = np.asarray(sol.x)
+    r = M @ x + e
+    X1 = 2.0 / n * np.sum(x * np.exp(-1j * th))
+    return ReflectionReference(ratio=float(r @ r) / (a * a), motion=x, first_harmonic=complex(X1),
+                               status=status, n=n, period=float(period), height=float(height))
+
+
+def reflection_reference(env, n=128):
+    """``steady_reflection_reference`` for the episode ``env`` (a ReflectAbsorb-type env, after
+    ``reset``) is running: its incident period and height, the wall's stroke, speed and
+    acceleration limits; ``value`` = -ratio times the steps whose reward is counted."""
+    e = env.unwrapped
+    if getattr(e, "reward_kind", None) != "reflected":
+        raise ValueError("reflection_reference needs an env with reward='reflected' "
+                         "(sph_gym/ReflectAbsorb-v0)")
+    ref = steady_reflection_reference(e.incident_period, e.incident_height, e.depth, e.max_stroke,
+                                      e.max_speed, e.max_accel, e.paddle, n, e.scene.physics.g)
+    K = int(round(e.episode_seconds / e.dt))
+    t = e.dt * np.arange(1, K + 1)
+    counted = int(np.sum(t >= getattr(e, "_count_from", 0.0) - 1e-9))
+    ref.counted_steps = counted
+    ref.value = -ref.ratio * counted
+    return ref

@@ -68,7 +68,8 @@ def test_same_seed_same_rollout_any_threads(env_id):
     np.testing.assert_array_equal(a[1], b[1])
     # another seed draws another episode: a different target or disturbance at reset
     env = gym.make(env_id)
-    keys = ("target_height", "target_period") if "Machine" in env_id else ("mode", "amplitude")
+    keys = (("target_height", "target_period") if "Machine" in env_id else
+            ("incident_period", "incident_height") if "Reflect" in env_id else ("mode", "amplitude"))
     i7, i8 = env.reset(seed=7)[1], env.reset(seed=8)[1]
     assert all(k in i7 for k in keys) and any(i7[k] != i8[k] for k in keys)
     assert env.reset(seed=7)[1] == i7

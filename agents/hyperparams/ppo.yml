@@ -70,3 +70,24 @@ sph_gym/StrokeLimitedAbsorb-v0:
   n_epochs: 10
   use_sde: false
   policy_kwargs: "dict(net_arch=[64, 64], log_std_init=-2.5)"
+# ReflectAbsorb-v0: a residual on the tuned absorber (agents.registry.TUNED_BASELINES),
+# additive, starting at the absorber (zero_init_action), trained in SPH at d/10 (no linear
+# backend: the modal model has no far paddle); one env (the other core evaluates); the
+# per-step Gaussian of StrokeLimitedAbsorb-v0 (std e^-2.5); the residual's scale 0.2 of
+# max_speed (0.06 m/s: the 5 mm stroke's waves need ~0.03 m/s).
+sph_gym/ReflectAbsorb-v0:
+  n_envs: 1
+  policy: MlpPolicy
+  normalize: true
+  env_wrapper:
+    agents.wrappers.ResidualAction: {base: tuned_absorber, scale: 0.2, kind: add}
+  zero_init_action: true
+  n_steps: 1024
+  batch_size: 256
+  gamma: 0.99
+  gae_lambda: 0.95
+  learning_rate: 3.0e-4
+  ent_coef: 0.0
+  n_epochs: 10
+  use_sde: false
+  policy_kwargs: "dict(net_arch=[64, 64], log_std_init=-2.5)"

@@ -4,6 +4,7 @@ import math
 import numpy as np
 
 from solver import theory
+from solver.theory import wavenumber
 from solver.checks import check_choice, check_range
 
 from .flume import FlumeEnv
@@ -31,11 +32,45 @@ REWARDS = ("surface", "surface_waves", "modal_energy", "reflected")
 # (L the incident wavelength; the spacings of solver.validation.awas_reflection)
 REFLECTION_GAUGE_SPACINGS = (0.0, 0.1, 0.25)
 REFLECTION_HARMONICS = 3
+# the reflected waves' window: "period" (v0 of the reward): one incident period, harmonics 1-3;
+# "two_periods": two incident periods, so the separation has the half harmonics too (w/2, w,
+# 3w/2, ..., 3w: REFLECTION_HARMONICS * 2 columns), and the residual the fit leaves (waves at
+# any other frequency, at the three gauges) counts as reflected energy as well, 2 rms^2 --
+# a wall that makes waves anywhere in the spectrum pays for them
+REFLECTION_WINDOWS = ("period", "two_periods")
+# "two_periods" reads four gauges, spaced in depths (0.06, 0.42, 0.66 m at 0.3 m) and centred
+# mid-tank: the spacings that best condition the separation of all six columns over periods
+# 1.0-1.4 s at 0.3 m (a grid search; the worst column's sqrt(1 - |sum E^2|^2 / P^2) is 0.66,
+# where the three-gauge array of "period" falls to 0.006 at 3 w near T = 1.01 s)
+REFLECTION_GAUGE_DEPTHS_2T = (0.0, 0.2, 1.4, 2.2)
 HUMP_MODES = 8            # sloshing modes the "hump" is decomposed on
 HUMP_CENTRE = (0.3, 0.9)  # range of the hump's centre, fractions of the tank length
 # "rising": flat, each mode's velocity field (v0: the modes peak at different times, so the
 # hump never forms as such); "raised": the surface starts as the hump, at rest
 HUMP_STARTS = ("rising", "raised")
+
+
+def _range_or_value(name, value, lo, hi):
+    """(nominal value, (lo, hi) or None) of a setting given as a number or a (lo, hi) pair:
+    the nominal value of a range is its upper end (what sizes the tank and the far paddle)."""
+    if np.ndim(value) == 0:
+        check_range(name, value, lo, hi, lo_open=True)
+        return float(value), None
+    try:
+        a, b = (float(v) for v in value)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name} must be a number or a (lo, hi) pair, got {value!r}") from None
+    check_range(f"{name} (lower end)", a, lo, hi, lo_open=True)
+    check_range(f"{name} (upper end)", b, a, hi)
+    return b, (a, b)
+
+
+def _reflection_window(kind, period):
+    """(window s, harmonics) of the reflected waves' separation: one period and harmonics
+    1..REFLECTION_HARMONICS, or two periods and twice as many (the half harmonics)."""
+    if kind == "two_periods":
+        return 2.0 * period, 2 * REFLECTION_HARMONICS
+    return period, REFLECTION_HARMONICS
 
 
 class WaveAbsorbEnv(FlumeEnv):
@@ -75,7 +110,8 @@ class WaveAbsorbEnv(FlumeEnv):
     exactly), a still wall about -1 per step once the reflection is back (the tank between it
     and the generating paddle resonates: more). The task value of the observation is this
     ratio; ``info`` adds ``reflection_coefficient`` (first harmonic, measured |A_R|/|A_I|),
-    ``reflected_amplitude``, ``incident_amplitude`` (m) and ``reflected_energy_ratio``. On the
+    ``reflected_amplitude``, ``incident_amplitude`` (m; None until a period has been
+    recorded) and ``reflected_energy_ratio``. On the
     default incident wave the classic absorbers already reach Kr 0.06-0.07 (return -2.2 / -2.4
     over 10 s against the still wall's -89, d/10): no headroom there; with ``max_stroke`` 5 mm
     they reach Kr 0.35-0.37 (docs/results.md). A measure of the reflection more than a training
@@ -136,7 +172,14 @@ class WaveAbsorbEnv(FlumeEnv):
     disturbance starts, see Starting State), ``backend`` ("sph" or "linear": the modal model of
     ``solver.modal``, with ``linear_modes`` (32), ``linear_zeta`` (0) and ``linear_substep``
     (0.01 s); "slosh" and "hump" only), and for "paddle" ``incident_height`` (m, below half
-    the breaking height), ``incident_period`` (s) and ``incident_motion``.
+    the breaking height), ``incident_period`` (s) and ``incident_motion``;
+    ``incident_absorption`` (False: the far paddle only generates, so what the agent's wall
+    sends back is re-reflected; True: it generates with active absorption,
+    ``solver.wavegen.Absorbing``, and the default length is rounded up to whole d/10), with
+    which ``incident_period`` and ``incident_height`` may be (lo, hi) ranges drawn at every
+    reset (regular waves); and ``reflection_window`` ("period", or "two_periods": the
+    reflected reward over two periods with the half harmonics, the fit's residual and four
+    gauges, as ``ReflectAbsorbEnv``).
 
     ``info``: ``sim_time``, ``wall_position``, ``wall_velocity``, ``surface_energy`` (J per m
     of span in 2-D), ``initial_energy``, ``substeps``, ``max_density_error``.
@@ -145,13 +188,24 @@ class WaveAbsorbEnv(FlumeEnv):
     def __init__(self, render_mode=None, *, disturbance="slosh", amplitude_range=(0.03, 0.08),
                  depth=0.3, length=None, incident_height=None, incident_period=None,
                  incident_motion="sine", reward="surface", modes=(1, 2, 3), hump_start="rising",
-                 **kwargs):
+                 incident_absorption=False, reflection_window="period", **kwargs):
         # what made this env, so that its linear twin (sph_gym.bound) can be built alike
         self.init_kwargs = dict(render_mode=render_mode, disturbance=disturbance,
                                 amplitude_range=amplitude_range, depth=depth, length=length,
                                 incident_height=incident_height, incident_period=incident_period,
                                 incident_motion=incident_motion, reward=reward, modes=modes,
-                                hump_start=hump_start, **kwargs)
+                                hump_start=hump_start, incident_absorption=incident_absorption,
+                                reflection_window=reflection_window, **kwargs)
+        check_choice("reflection_window", reflection_window, REFLECTION_WINDOWS)
+        if not isinstance(incident_absorption, bool):
+            raise ValueError(f"incident_absorption must be True or False, got {incident_absorption!r}")
+        if (incident_absorption or reflection_window != "period") and disturbance != "paddle":
+            raise ValueError("incident_absorption and reflection_window apply to "
+                             "disturbance='paddle' only")
+        if reflection_window != "period" and reward != "reflected":
+            raise ValueError("reflection_window applies to reward='reflected' only")
+        self.reflection_window = reflection_window
+        self.incident_absorption = incident_absorption
         check_choice("disturbance", disturbance, DISTURBANCES)
         check_choice("reward", reward, REWARDS)
         if reward == "modal_energy" and kwargs.get("backend", "sph") != "linear":
@@ -189,21 +243,44 @@ class WaveAbsorbEnv(FlumeEnv):
         length = 4.0 * depth if length is None else length
         self.disturbance, self.amplitude_range = disturbance, ar
         far = None
+        self.incident_period_range = self.incident_height_range = None
         if disturbance == "paddle":
             Ti = math.sqrt(depth / 0.3) * 1.2 if incident_period is None else incident_period
             Hi = 0.06 * depth if incident_height is None else incident_height
-            check_range("incident_period", Ti, 0.1, 60)
-            check_range("incident_height", Hi, 0, 0.5 * theory.breaking_height(Ti, depth), lo_open=True)
             check_choice("incident_motion", incident_motion, INCIDENT_MOTIONS)
+            # a (lo, hi) pair: drawn at every reset (regular waves from an absorbing far paddle
+            # only: its target is swapped, and what it sends back is absorbed)
+            Ti, self.incident_period_range = _range_or_value("incident_period", Ti, 0.1, 60)
+            Hi, self.incident_height_range = _range_or_value(
+                "incident_height", Hi, 0, 0.5 * theory.breaking_height(
+                    self.incident_period_range[0] if self.incident_period_range else Ti, depth))
+            if ((self.incident_period_range or self.incident_height_range)
+                    and not (incident_absorption and incident_motion == "sine")):
+                raise ValueError("incident_period and incident_height ranges need "
+                                 "incident_motion='sine' and incident_absorption=True")
             self.incident_height, self.incident_period = float(Hi), float(Ti)
             self.incident_motion = incident_motion
-            if incident_motion == "sine":
+            if incident_absorption:
+                # the far paddle generates with active absorption (wavegen.Absorbing): the waves
+                # the agent's wall sends back are taken out instead of re-reflected, so the
+                # tank does not resonate. Built for the longest period and the largest height
+                # of the ranges (its stroke and speed bounds); the episode's target at reset
+                key = "hs" if incident_motion in ("jonswap", "pierson_moskowitz") else "height"
+                tkey = "tp" if key == "hs" else "period"
+                far = {"motion": incident_motion, key: Hi, tkey: Ti, "absorption": True}
+            elif incident_motion == "sine":
                 far = (theory.stroke_for_height("piston", Hi, Ti, depth), Ti)
             elif incident_motion == "second_order":
                 far = {"motion": "second_order", "height": Hi, "period": Ti}
             else:          # Hs and Tp; the phases are drawn again at every reset
                 far = {"motion": incident_motion, "hs": Hi, "tp": Ti}
             length = max(length, 1.5 * theory.wavelength(Ti, depth))
+            if incident_absorption and self.init_kwargs["length"] is None:
+                # a whole number of d/10 (so of d/20, d/30): the start lattice then fills the
+                # tank up to the far paddle's face; a gap there settles as a wave that an
+                # absorbing paddle chases to the end of its stroke
+                q = depth / 10.0
+                length = math.ceil(length / q - 1e-9) * q
         elif incident_height is not None or incident_period is not None or incident_motion != "sine":
             raise ValueError("incident_height, incident_period and incident_motion apply to "
                              "disturbance='paddle' only")
@@ -213,20 +290,34 @@ class WaveAbsorbEnv(FlumeEnv):
 
         self.e0 = 1.0
         self._e_s = 0.0
+        # the separation gauges' hat (FlumeEnv.elevation reads sim.probe: +-2 dx); the
+        # "two_periods" window corrects its columns for it
+        self._gauge_half_width = 2.0 * self.scene.dx if reflection_window == "two_periods" else None
         self._refl = 0.0
         self._sep = None
         if reward == "reflected":
-            lam = theory.wavelength(self.incident_period, self.depth, self.scene.physics.g)
-            x1 = 0.5 * self.length - lam / 8.0
-            self.reflection_gauges = tuple(x1 + f * lam for f in REFLECTION_GAUGE_SPACINGS)
+            g = self.scene.physics.g
+            rng_T = self.incident_period_range
+            # fixed gauges for every episode
+            if reflection_window == "two_periods":
+                span = REFLECTION_GAUGE_DEPTHS_2T[-1] * self.depth
+                self.reflection_gauges = tuple(0.5 * (self.length - span) + f * self.depth
+                                               for f in REFLECTION_GAUGE_DEPTHS_2T)
+            else:
+                lam = theory.wavelength(self.incident_period, self.depth, g)
+                x1 = 0.5 * self.length - lam / 8.0
+                self.reflection_gauges = tuple(x1 + f * lam for f in REFLECTION_GAUGE_SPACINGS)
             from solver.diagnostics import regular_wave_separation
-            # the gauges must separate every harmonic counted (ValueError naming the one
-            # that fails; not for the default periods and depths)
-            n_check = 2 * REFLECTION_HARMONICS + 1
-            regular_wave_separation(np.arange(float(n_check)), np.zeros((n_check, 3)),
-                                    self.reflection_gauges,
-                                    self.incident_period, self.depth,
-                                    harmonics=REFLECTION_HARMONICS, g=self.scene.physics.g)
+            # the gauges must separate every harmonic counted, at every period the episodes
+            # can have (ValueError naming the one that fails; not for the defaults)
+            periods = np.linspace(rng_T[0], rng_T[1], 201) if rng_T else [self.incident_period]
+            for T in periods:
+                window, harmonics = _reflection_window(reflection_window, T)
+                n_check = 2 * harmonics + 1
+                regular_wave_separation(np.arange(float(n_check)),
+                                        np.zeros((n_check, len(self.reflection_gauges))),
+                                        self.reflection_gauges, window, self.depth,
+                                        harmonics=harmonics, g=g)
 
     # ----------------------------------------------------------------- disturbance
     def _mode_velocity(self, x, z, n, amp):
@@ -259,6 +350,8 @@ class WaveAbsorbEnv(FlumeEnv):
                                  f"waves are set by incident_height / incident_period)")
             # still tank; the far paddle starts now. E_0: the incident regular wave filling the
             # tank, rho g H^2 / 8 per unit area (its surface energy is half of that)
+            if self.incident_absorption:
+                self._reset_far_paddle(rng)
             H = self.incident_height
             if self.incident_motion in ("jonswap", "pierson_moskowitz"):
                 # a sea of Hm0 = H carries rho g m0 = rho g H^2 / 16 per unit area
@@ -273,6 +366,17 @@ class WaveAbsorbEnv(FlumeEnv):
             if self.reward_kind == "reflected":
                 self._gauge_t, self._gauge_eta = [], []
                 self._refl, self._sep = 0.0, None
+                self._count_from = 0.0
+                if self.reflection_window == "two_periods":
+                    # counted once the wall's reflection of the incident front (its one-period
+                    # ramp's end, at the group velocity: to the wall and back to the farthest
+                    # gauge) has filled a whole window: before that every wall scores ~0, and
+                    # the steady reference (sph_gym.bound.reflection_reference) would not apply
+                    T = self.incident_period
+                    cg = theory.group_velocity(T, self.depth, ph.g)
+                    window, _ = _reflection_window(self.reflection_window, T)
+                    self._count_from = (T + (self.length + max(self.reflection_gauges)) / cg
+                                        + window)
                 self._record_gauges()
             return
         # the disturbance as sloshing modes {n: amplitude}, each eta_n = a_n cos(k_n x) sin(w_n t)
@@ -325,6 +429,25 @@ class WaveAbsorbEnv(FlumeEnv):
             # particles' kinetic energy is 2-9 % below it, a mode-dependent scale)
             self.e0 = max(ph_e0, 1e-12)
         self._e_s = self._energy()
+
+    def _reset_far_paddle(self, rng):
+        """The absorbing far paddle's target for this episode: regular waves of a period and
+        height drawn from their ranges (if given), starting now over one period; its gain, still
+        level and drift correction tuned to that period as the scene builder does."""
+        from solver import wavegen
+        far = self.scene.planes[self.sim.plane_index("far paddle")].motion
+        far.log.clear()          # the updates' log (kept per episode only)
+        if self.incident_period_range:
+            self.incident_period = float(rng.uniform(*self.incident_period_range))
+        if self.incident_height_range:
+            self.incident_height = float(rng.uniform(*self.incident_height_range))
+        if self.incident_motion != "sine":
+            return
+        T, H, d, g = self.incident_period, self.incident_height, self.depth, self.scene.physics.g
+        far.target = wavegen.regular("piston", d, H, T, ramp=T, start=self.sim.time, g=g)
+        far.gain = wavegen.absorption_gain("piston", T, d, g)
+        far.level_time, far.drift_time = T, 2.0 * T
+        far._next, far._level = self.sim.time, None
 
     def _raise_surface(self, modes):
         """Start from the surface eta = sum a_n cos(k_n x) at rest: the model's modes at
@@ -380,23 +503,42 @@ class WaveAbsorbEnv(FlumeEnv):
         """Add the separation gauges' elevations now; keep the last incident period of them,
         and once it is full separate the waves (before that no reflection has been measured:
         reflected energy 0)."""
-        T = self.incident_period
+        kind = getattr(self, "reflection_window", "period")
+        T, harmonics = _reflection_window(kind, self.incident_period)
         self._gauge_t.append(self.time)
         self._gauge_eta.append([self.elevation(x) for x in self.reflection_gauges])
-        # the shortest window of samples that spans a whole period (T to T + dt, whatever
+        # the shortest window of samples that spans a whole window (T to T + dt, whatever
         # T / dt is)
         while len(self._gauge_t) > 2 and self._gauge_t[-1] - self._gauge_t[1] >= T - 1e-9:
             self._gauge_t.pop(0)
             self._gauge_eta.pop(0)
-        if self._gauge_t[-1] - self._gauge_t[0] < T - 1e-9:
+        if (self._gauge_t[-1] - self._gauge_t[0] < T - 1e-9
+                or self.time < getattr(self, "_count_from", 0.0) - 1e-9):
             return
         from solver.diagnostics import regular_wave_separation
         self._sep = regular_wave_separation(self._gauge_t, self._gauge_eta,
                                             self.reflection_gauges, T, self.depth, toward="-x",
-                                            harmonics=REFLECTION_HARMONICS,
-                                            g=self.scene.physics.g)
+                                            harmonics=harmonics, g=self.scene.physics.g)
         a_i = 0.5 * self.incident_height
-        self._refl = float(np.sum(np.abs(self._sep["reflected_harmonics"]) ** 2)) / (a_i * a_i)
+        a_r = np.abs(self._sep["reflected_harmonics"])
+        b = getattr(self, "_gauge_half_width", None)
+        if b:
+            # the gauges read the surface through a hat of half-width b, whose transfer at
+            # wavenumber k is sinc^2(k b / 2): at d/10 a 3 w wave reads at 0.68 of its
+            # amplitude, 2 w at 0.93; each column is read back at its own wavenumber
+            ks = np.array([wavenumber(T / n, self.depth, self.scene.physics.g)
+                           for n in range(1, harmonics + 1)])
+            a_r = a_r / np.sinc(ks * b / (2 * math.pi)) ** 2
+        e_r = float(np.sum(a_r ** 2))
+        if kind == "two_periods":
+            # the first harmonic is column 2 of the half-harmonic fit; the residual, in the
+            # units of an amplitude squared (a sine of amplitude A has mean square A^2 / 2)
+            self._sep = dict(self._sep, a_incident=self._sep["incident_harmonics"][1],
+                             a_reflected=self._sep["reflected_harmonics"][1])
+            ai1 = abs(self._sep["a_incident"])
+            self._sep["kr"] = abs(self._sep["a_reflected"]) / ai1 if ai1 > 0 else float("nan")
+            e_r += 2.0 * self._sep["rms_residual"] ** 2
+        self._refl = e_r / (a_i * a_i)
 
     def _after_step(self):
         self._e_s = self._energy()
@@ -427,9 +569,11 @@ class WaveAbsorbEnv(FlumeEnv):
         if self.reward_kind == "reflected":
             sep = self._sep
             out.update(reflected_energy_ratio=self._refl,
-                       reflected_amplitude=abs(sep["a_reflected"]) if sep else float("nan"),
-                       incident_amplitude=abs(sep["a_incident"]) if sep else float("nan"),
-                       reflection_coefficient=sep["kr"] if sep else float("nan"))
+                       # None until a window has been separated (not NaN: NaN != NaN, and
+                       # the same episode's infos must compare equal)
+                       reflected_amplitude=abs(sep["a_reflected"]) if sep else None,
+                       incident_amplitude=abs(sep["a_incident"]) if sep else None,
+                       reflection_coefficient=sep["kr"] if sep else None)
         return out
 
 
@@ -499,3 +643,86 @@ class StrokeLimitedAbsorbEnv(WaveAbsorbEnv):
         super().__init__(render_mode, depth=depth, length=length, max_stroke=max_stroke,
                          modes=modes, amplitude_range=amplitude_range, reward=reward,
                          observe_rate=observe_rate, time_feature=time_feature, **kwargs)
+
+
+class ReflectAbsorbEnv(WaveAbsorbEnv):
+    """
+    ## Description
+    Absorb regular waves with a short stroke, scored on the waves the wall sends back. A closed
+    2-D SPH tank (0.3 m deep, 1.5 of the longest incident wavelengths long: 3.24 m) whose far
+    end is a piston wave generator with active absorption (``solver.wavegen.Absorbing``): it
+    sends regular waves toward the agent's wall at x = 0 and takes out what comes back, so the
+    tank does not resonate and every wave measured travelling away from the wall was made or
+    reflected by it. Each episode draws the incident period from ``incident_period`` (1.0-1.4 s
+    at 0.3 m, k d 1.4-0.85) and its height from ``incident_height`` (0.05-0.07 d). The wall's
+    stroke is +-5 mm, where cancelling the reflection takes +-6 to +-12 mm (a_i / m, Biesel's
+    m = H/S): the classic absorber saturates (Kr 0.26 / 0.53 in SPH at d/10 at T 1.11 / 1.38
+    s); a still wall reflects the waves whole (Kr 0.92-1.0). The best steady motion within
+    the stroke (``sph_gym.bound.reflection_reference``) is the task's reference.
+
+    ## Action Space
+    ``Box(-1, 1, (1,), float32)``: the wall's velocity command as a fraction of ``max_speed``
+    (0.3 m/s), ramped over the control interval within ``max_accel`` (3 m/s^2) and the stroke
+    +-``max_stroke`` (0.005 m).
+
+    ## Observation Space
+    ``Box(float32)`` of ``2 n_bins + 4`` values (n_bins = 32): the bins' elevations eta/d
+    ([-1, 3]), their rates (d eta/dt) / sqrt(g d) over the last interval ([-3, 3]), wall
+    position / max_stroke and velocity / max_speed ([-1, 1]), time / episode_seconds
+    ([0, 1]) and the reflected energy ratio of the reward ([0, 4]).
+
+    ## Rewards
+    ``r = -min(E_R / a_i^2, 4)``, a_i the incident wave's nominal amplitude and E_R the
+    reflected waves' energy in amplitude-squared units: the waves travelling away from the wall
+    at the incident frequency w, its half harmonics and harmonics up to 3 w (w/2, w, 3w/2, ...,
+    3w), separated from the incident ones at four gauges mid-tank (spaced 0.2, 1.4 and 2.2
+    depths: ``REFLECTION_GAUGE_DEPTHS_2T``, well conditioned for every column over the period
+    range) over the last two incident periods (Mansard & Funke 1980 in the time domain,
+    ``solver.diagnostics.regular_wave_separation``), each column corrected for the gauges'
+    hat (+-2 dx: a 3 w wave reads at 0.68 of its amplitude at d/10), plus what that fit leaves
+    unexplained, 2 rms^2 (waves at any other frequency), so a wall that makes waves anywhere
+    in the spectrum pays for them. Counted (else 0) from T + (length + x_far) / c_g + 2 T on
+    (x_far the farthest gauge): the wall's reflection of the incident front has come back past
+    every gauge and filled the window (8.2-8.5 s at 0.3 m: about 235 counted steps). A still
+    wall scores about -1 per counted step, a perfect absorber 0. ``info`` adds
+    ``reflection_coefficient`` (w's |A_R| / |A_I|), ``reflected_amplitude``,
+    ``incident_amplitude`` (m; these three None before the reward is counted),
+    ``reflected_energy_ratio``, ``incident_period`` and ``incident_height``.
+
+    ## Starting State
+    The settled still tank; the far paddle starts the episode's wave at reset (ramped over
+    one period). ``reset(seed=...)`` draws the period and height from ``self.np_random``.
+
+    ## Episode End
+    ``truncated`` after 20 s (400 steps); never ``terminated``.
+
+    ## Arguments
+    Those of ``WaveAbsorbEnv``, with these defaults: ``disturbance`` "paddle", ``reward``
+    "reflected", ``reflection_window`` "two_periods", ``incident_absorption`` True,
+    ``incident_period`` (1.0, 1.4) x sqrt(depth / 0.3) s and ``incident_height`` (0.05, 0.07) x
+    depth (a number instead of a pair fixes it), ``max_stroke`` 0.005, ``episode_seconds`` 20,
+    ``observe_rate`` and ``time_feature`` True. SPH only (the modal model has no far paddle).
+
+    ## Example
+        >>> import gymnasium as gym, sph_gym
+        >>> from sph_gym.bound import reflection_reference
+        >>> env = gym.make("sph_gym/ReflectAbsorb-v0")
+        >>> obs, info = env.reset(seed=0)
+        >>> reflection_reference(env).ratio     # the best steady reflected energy ratio
+    """
+
+    def __init__(self, render_mode=None, *, depth=0.3, incident_period=None, incident_height=None,
+                 max_stroke=0.005, episode_seconds=20.0, observe_rate=True, time_feature=True,
+                 **kwargs):
+        scale = math.sqrt(depth / 0.3)
+        Tr = (1.0 * scale, 1.4 * scale) if incident_period is None else incident_period
+        Hr = (0.05 * depth, 0.07 * depth) if incident_height is None else incident_height
+        for fixed in ("disturbance", "reward", "incident_motion"):
+            if fixed in kwargs:
+                raise ValueError(f"ReflectAbsorb fixes {fixed}; use WaveAbsorb-v1 to change it")
+        kwargs.setdefault("reflection_window", "two_periods")
+        kwargs.setdefault("incident_absorption", True)
+        super().__init__(render_mode, depth=depth, disturbance="paddle", reward="reflected",
+                         incident_period=Tr, incident_height=Hr, max_stroke=max_stroke,
+                         episode_seconds=episode_seconds, observe_rate=observe_rate,
+                         time_feature=time_feature, **kwargs)

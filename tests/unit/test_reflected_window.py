@@ -40,3 +40,44 @@ def test_window_fills_and_reads_kr(period):
     assert all(r == 0.0 for r in ratios[:first])
     assert np.allclose(ratios[first:], kr ** 2, rtol=1e-9)
     assert env._sep["kr"] == pytest.approx(kr, rel=1e-9)
+
+
+def test_two_period_window_counts_half_harmonics_and_the_residual():
+    """reflection_window="two_periods": a reflected wave at w/2 (a column of the half-harmonic
+    fit) and one at 4 w (no column: the fit's residual, orthogonal to every column over two
+    periods) count with their whole energy beside the first harmonic's; before _count_from
+    nothing is counted."""
+    from solver.theory import wavenumber as k_of
+    period, d, H, dt = 1.2, 0.3, 0.018, 0.05
+    a = 0.5 * H
+    w = 2 * math.pi / period
+    k1, kh, k4 = k_of(period, d), k_of(2 * period, d), k_of(period / 4, d)
+    lam = 2 * math.pi / k1
+    x1 = 1.4 - lam / 8
+    gauges = (x1, x1 + 0.1 * lam, x1 + 0.25 * lam)
+    kr1, krh, kr4 = 0.4, 0.3, 0.2
+
+    def eta(x, t):
+        return (a * math.cos(w * t + k1 * x + 0.3) + kr1 * a * math.cos(w * t - k1 * x - 1.0)
+                + krh * a * math.cos(0.5 * w * t - kh * x + 0.7)
+                + kr4 * a * math.cos(4 * w * t - k4 * x + 2.0))
+
+    env = SimpleNamespace(incident_period=period, dt=dt, depth=d, incident_height=H,
+                          reflection_gauges=gauges, reflection_window="two_periods",
+                          _count_from=5.0,
+                          scene=SimpleNamespace(physics=SimpleNamespace(g=9.81)),
+                          _gauge_t=[], _gauge_eta=[], _refl=0.0, _sep=None, time=0.0)
+    env.elevation = lambda x: eta(x, env.time)
+    ratios = []
+    for n in range(200):
+        env.time = n * dt
+        WaveAbsorbEnv._record_gauges(env)
+        assert env._gauge_t[-1] - env._gauge_t[0] < 2 * period + dt + 1e-9
+        ratios.append(env._refl)
+    first = int(math.ceil(5.0 / dt - 1e-9))
+    assert all(r == 0.0 for r in ratios[:first])
+    # (within 3 %: the window holds both ends of its two periods, so the columns are
+    # orthogonal to the 4 w wave only nearly -- measured 0.2855-0.2941 of 0.29; without the
+    # residual the ratio is 0.25, without the half harmonics 0.20)
+    assert np.allclose(ratios[first:], kr1 ** 2 + krh ** 2 + kr4 ** 2, rtol=0.03)
+    assert env._sep["kr"] == pytest.approx(kr1, rel=0.03)
