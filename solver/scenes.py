@@ -466,9 +466,13 @@ def _far_paddle(spec, depth, g):
             return signal
         # an absorbing generator (AWAS, wavegen.Absorbing): it makes the signal's waves and
         # takes out what comes back, so the tank between it and the x = 0 wall does not
-        # resonate; it reads the surface in front of its own face
-        mot, _ = _absorbing(absorption, signal, wavemakers.get("piston"), "piston", depth,
-                            period, None, None, None, g)
+        # resonate; it reads the surface in front of its own face. Its stroke: three times the
+        # signal's reach -- generating, absorbing a still wall's whole reflection, and a wave
+        # as large again that the wall at x = 0 may add (a wall that makes waves of its own
+        # saturated a paddle of twice the reach)
+        wm = wavemakers.get("piston")
+        mot, _ = _absorbing(absorption, signal, wm, "piston", depth, period,
+                            2.0 * 3.0 * signal.max_offset(), None, None, g)
         return mot
     try:
         f_stroke, f_period, f_start = (float(c) for c in spec)

@@ -258,7 +258,8 @@ class ReflectionReference:
 
 
 def steady_reflection_reference(period, height, depth, max_stroke, max_speed=None,
-                                max_accel=None, paddle="piston", n=128, g=None):
+                                max_accel=None, paddle="piston", n=128, g=None,
+                                gauge_half_width=None, fitted_harmonics=3):
     """The best steady state of a wall absorbing regular waves (``period`` s, ``height`` m)
     within its limits, in linear theory: over periodic SWL displacements X(t) with
     |X| <= max_stroke, |dX/dt| <= max_speed, |d2X/dt2| <= max_accel (finite differences at n
@@ -269,12 +270,16 @@ def steady_reflection_reference(period, height, depth, max_stroke, max_speed=Non
     X_j the motion's complex amplitude at the j-th harmonic, m_j = H/S of the wavemaker at
     k_j d (Biesel; the amplitude of the free wave a displacement of unit amplitude makes),
     a_i = height / 2 (a still wall reflects the incident wave whole; its phase is free in the
-    steady state, so a_i is taken real). The harmonics are what the reflected reward's
-    separation and residual count. A convex QP (Clarabel). Every steady periodic motion the
-    wall can make is feasible (the constraints at n samples are a relaxation of the
+    steady state, so a_i is taken real). A convex QP (Clarabel). Every steady periodic motion
+    the wall can make is feasible (the constraints at n samples are a relaxation of the
     continuous ones), so in linear theory ``ratio`` bounds the steady reflected energy of any
     controller; an episode also has the start-up, and SPH is not linear theory, so there it
-    is a reference."""
+    is a reference.
+
+    ``gauge_half_width`` (m): weigh the harmonics above ``fitted_harmonics`` as the reflected
+    reward reads them -- through its gauges' hat, transfer sinc^2(k b / 2), in the fit's
+    residual (the fitted columns, up to 3 w, are read back at full amplitude) -- so that the
+    reference bounds what the reward measures in the steady state, not only the true J."""
     from solver import theory, wavemakers
     from solver.checks import check_int, check_range
     g = theory.G if g is None else g
@@ -294,8 +299,11 @@ def steady_reflection_reference(period, height, depth, max_stroke, max_speed=Non
     rows, target = [], []
     for j in range(1, n // 2 + 1):
         # deep water beyond k d = 20 (the transfer has reached its limit; cosh overflows)
-        kd = min(theory.wavenumber(period / j, depth, g) * depth, 20.0)
+        k = theory.wavenumber(period / j, depth, g)
+        kd = min(k * depth, 20.0)
         m = wm.transfer(kd)
+        if gauge_half_width and j > fitted_harmonics:
+            m *= np.sinc(k * gauge_half_width / (2 * math.pi)) ** 2
         if j < n // 2:
             rows += [m * 2.0 / n * np.cos(j * th), m * 2.0 / n * np.sin(j * th)]
             target += [a if j == 1 else 0.0, 0.0]
@@ -341,13 +349,20 @@ def steady_reflection_reference(period, height, depth, max_stroke, max_speed=Non
 def reflection_reference(env, n=128):
     """``steady_reflection_reference`` for the episode ``env`` (a ReflectAbsorb-type env, after
     ``reset``) is running: its incident period and height, the wall's stroke, speed and
-    acceleration limits; ``value`` = -ratio times the steps whose reward is counted."""
+    acceleration limits, its gauges' hat; ``value`` = -ratio times the steps whose reward is
+    counted."""
     e = env.unwrapped
-    if getattr(e, "reward_kind", None) != "reflected":
-        raise ValueError("reflection_reference needs an env with reward='reflected' "
-                         "(sph_gym/ReflectAbsorb-v0)")
+    if (getattr(e, "reward_kind", None) != "reflected" or not getattr(e, "incident_absorption", False)
+            or getattr(e, "reflection_window", None) != "two_periods"):
+        raise ValueError("reflection_reference needs the reflected reward over two periods with "
+                         "an absorbing far paddle (a steady state to compare with): "
+                         "sph_gym/ReflectAbsorb-v0")
+    if getattr(e, "_count_from", None) is None:
+        raise ValueError("reflection_reference reads the episode's incident wave: reset the env "
+                         "first")
     ref = steady_reflection_reference(e.incident_period, e.incident_height, e.depth, e.max_stroke,
-                                      e.max_speed, e.max_accel, e.paddle, n, e.scene.physics.g)
+                                      e.max_speed, e.max_accel, e.paddle, n, e.scene.physics.g,
+                                      gauge_half_width=e._gauge_half_width)
     K = int(round(e.episode_seconds / e.dt))
     t = e.dt * np.arange(1, K + 1)
     counted = int(np.sum(t >= getattr(e, "_count_from", 0.0) - 1e-9))

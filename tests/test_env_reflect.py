@@ -41,20 +41,47 @@ def test_still_wall_reflects_whole_and_the_tank_does_not_resonate():
 
 def test_absorber_halves_the_reflection_and_episodes_differ_by_seed():
     """The classic absorber in the 5 mm stroke sends back at most half the still wall's
-    energy, and seeds draw different
-    incident waves within the ranges."""
+    energy; seeds draw different incident waves within the ranges, and the far paddle is
+    retuned to each (its target's period, its gain); the reward is counted from
+    ``_count_from`` on, on exactly the steps ``reflection_reference`` counts; the same seed
+    after another episode in the same env replays the same episode, rewards included."""
+    from solver.wavegen import absorption_gain
+    from sph_gym.bound import reflection_reference
     env = gym.make("sph_gym/ReflectAbsorb-v0")
     u = env.unwrapped
-    draws = set()
+    far = u.scene.planes[u.sim.plane_index("far paddle")].motion
+    draws, first = set(), None
     for seed in (0, 1):
+        rewards = []
         R_lin, infos = _episode(env, LinearAbsorber(env), seed)
-        R_0, _ = _episode(env, Zero(), seed)
         T, H = infos[-1]["incident_period"], infos[-1]["incident_height"]
         assert 1.0 <= T <= 1.4 and 0.015 <= H <= 0.021
+        assert far.target.meta["period"] == T and far.gain == pytest.approx(absorption_gain("piston", T, 0.3))
         draws.add((round(T, 6), round(H, 6)))
+        ref = reflection_reference(env)
+        R_0, infos0 = _episode(env, Zero(), seed)
         assert R_lin > 0.5 * R_0, (seed, R_lin, R_0)
         assert max(abs(i["wall_position"]) for i in infos) <= u.max_stroke + 1e-9
+        scored = [i["reflected_energy_ratio"] > 0 for i in infos0[1:]]
+        assert sum(scored) == ref.counted_steps and not any(scored[:-ref.counted_steps])
+        if first is None:
+            first = [i["reflected_energy_ratio"] for i in infos]
     assert len(draws) == 2
+    _, again = _episode(env, LinearAbsorber(env), 0)
+    assert [i["reflected_energy_ratio"] for i in again] == first
+
+
+def test_irregular_sea_from_an_absorbing_far_paddle_redraws_its_phases():
+    env = gym.make("sph_gym/WaveAbsorb-v1", disturbance="paddle", incident_motion="jonswap",
+                   incident_height=0.02, incident_period=1.2, incident_absorption=True,
+                   episode_seconds=0.5)
+    u = env.unwrapped
+    far = u.scene.planes[u.sim.plane_index("far paddle")].motion
+    env.reset(seed=0)
+    p0 = far.target.phases.copy()
+    env.step(np.zeros(1, np.float32))
+    env.reset(seed=1)
+    assert not np.allclose(far.target.phases, p0)
 
 
 def test_bad_settings_name_the_parameter():
@@ -66,3 +93,13 @@ def test_bad_settings_name_the_parameter():
         gym.make("sph_gym/WaveAbsorb-v1", incident_absorption=True)
     with pytest.raises(ValueError, match="ranges need"):
         gym.make("sph_gym/WaveAbsorb-v1", disturbance="paddle", incident_period=(1.0, 1.2))
+    with pytest.raises(ValueError, match="ReflectAbsorb fixes reflection_window"):
+        gym.make("sph_gym/ReflectAbsorb-v0", reflection_window="period")
+    with pytest.raises(ValueError, match="whole number of dx"):
+        gym.make("sph_gym/ReflectAbsorb-v0", length=3.245)
+    from sph_gym.bound import reflection_reference
+    with pytest.raises(ValueError, match="reset the env first"):
+        reflection_reference(gym.make("sph_gym/ReflectAbsorb-v0"))
+    with pytest.raises(ValueError, match="two periods"):
+        reflection_reference(gym.make("sph_gym/WaveAbsorb-v1", disturbance="paddle",
+                                      reward="reflected"))

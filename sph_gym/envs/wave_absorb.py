@@ -7,6 +7,7 @@ from solver import theory
 from solver.theory import wavenumber
 from solver.checks import check_choice, check_range
 
+from ..presets import PRESETS
 from .flume import FlumeEnv
 
 DISTURBANCES = ("slosh", "hump", "paddle")
@@ -34,12 +35,13 @@ REFLECTION_GAUGE_SPACINGS = (0.0, 0.1, 0.25)
 REFLECTION_HARMONICS = 3
 # the reflected waves' window: "period" (v0 of the reward): one incident period, harmonics 1-3;
 # "two_periods": two incident periods, so the separation has the half harmonics too (w/2, w,
-# 3w/2, ..., 3w: REFLECTION_HARMONICS * 2 columns), and the residual the fit leaves (waves at
-# any other frequency, at the three gauges) counts as reflected energy as well, 2 rms^2 --
-# a wall that makes waves anywhere in the spectrum pays for them
+# 3w/2, ..., 3w: REFLECTION_HARMONICS * 2 columns, each read back through the gauges' hat),
+# and the residual the fit leaves (waves at any other frequency, at the four gauges) counts
+# as reflected energy as well, 2 rms^2, as the hat reads it (above 3 w it attenuates: a 4 w
+# wave counts at 5 % of its energy at d/10, T 1 s)
 REFLECTION_WINDOWS = ("period", "two_periods")
-# "two_periods" reads four gauges, spaced in depths (0.06, 0.42, 0.66 m at 0.3 m) and centred
-# mid-tank: the spacings that best condition the separation of all six columns over periods
+# "two_periods" reads four gauges at these offsets from the first, in depths (0.06, 0.42,
+# 0.66 m at 0.3 m), the array centred mid-tank: the spacings that best condition the separation of all six columns over periods
 # 1.0-1.4 s at 0.3 m (a grid search; the worst column's sqrt(1 - |sum E^2|^2 / P^2) is 0.66,
 # where the three-gauge array of "period" falls to 0.006 at 3 w near T = 1.01 s)
 REFLECTION_GAUGE_DEPTHS_2T = (0.0, 0.2, 1.4, 2.2)
@@ -274,13 +276,23 @@ class WaveAbsorbEnv(FlumeEnv):
                 far = {"motion": "second_order", "height": Hi, "period": Ti}
             else:          # Hs and Tp; the phases are drawn again at every reset
                 far = {"motion": incident_motion, "hs": Hi, "tp": Ti}
-            length = max(length, 1.5 * theory.wavelength(Ti, depth))
-            if incident_absorption and self.init_kwargs["length"] is None:
-                # a whole number of d/10 (so of d/20, d/30): the start lattice then fills the
-                # tank up to the far paddle's face; a gap there settles as a wave that an
-                # absorbing paddle chases to the end of its stroke
-                q = depth / 10.0
-                length = math.ceil(length / q - 1e-9) * q
+            l_min = 1.5 * theory.wavelength(Ti, depth)
+            if incident_absorption:
+                # a whole number of dx: the start lattice then fills the tank up to the far
+                # paddle's face; a gap there settles as a wave that an absorbing paddle chases
+                # to the end of its stroke (at d/12, 129.6 dx, it reached it before the first
+                # wave). The default, 1.5 of the longest wavelength rounded up, is the same
+                # 3.24 m at d/10, d/20 and d/30 at 0.3 m
+                q = kwargs.get("dx") or depth * PRESETS[kwargs.get("preset", "fast")]["dx_over_depth"]
+                if self.init_kwargs["length"] is None:
+                    length = math.ceil(l_min / q - 1e-9) * q
+                else:
+                    n_dx = length / q
+                    if length < l_min - 1e-9 or abs(n_dx - round(n_dx)) > 1e-6:
+                        raise ValueError(f"length with incident_absorption must be at least 1.5 "
+                                         f"incident wavelengths ({l_min:.4g} m) and a whole number "
+                                         f"of dx ({q:.4g} m), got {length!r} ({n_dx:.4g} dx)")
+            length = max(length, l_min)
         elif incident_height is not None or incident_period is not None or incident_motion != "sine":
             raise ValueError("incident_height, incident_period and incident_motion apply to "
                              "disturbance='paddle' only")
@@ -290,6 +302,7 @@ class WaveAbsorbEnv(FlumeEnv):
 
         self.e0 = 1.0
         self._e_s = 0.0
+        self._count_from = None       # set at reset (the reflected reward's first counted time)
         # the separation gauges' hat (FlumeEnv.elevation reads sim.probe: +-2 dx); the
         # "two_periods" window corrects its columns for it
         self._gauge_half_width = 2.0 * self.scene.dx if reflection_window == "two_periods" else None
@@ -357,7 +370,8 @@ class WaveAbsorbEnv(FlumeEnv):
                 # a sea of Hm0 = H carries rho g m0 = rho g H^2 / 16 per unit area
                 self.e0 = ph.rho0 * ph.g * H * H / 16.0 * self.length * self.scene.width
                 far = self.scene.planes[self.sim.plane_index("far paddle")].motion
-                far.redraw_phases(rng, self.episode_seconds)
+                # an absorbing far paddle carries the sea as its target
+                getattr(far, "target", far).redraw_phases(rng, self.episode_seconds)
             else:
                 self.e0 = ph.rho0 * ph.g * H * H / 8.0 * self.length * self.scene.width
             self._disturbance_info = {"incident_height": H, "incident_period": self.incident_period,
@@ -513,7 +527,7 @@ class WaveAbsorbEnv(FlumeEnv):
             self._gauge_t.pop(0)
             self._gauge_eta.pop(0)
         if (self._gauge_t[-1] - self._gauge_t[0] < T - 1e-9
-                or self.time < getattr(self, "_count_from", 0.0) - 1e-9):
+                or self.time < (getattr(self, "_count_from", 0.0) or 0.0) - 1e-9):
             return
         from solver.diagnostics import regular_wave_separation
         self._sep = regular_wave_separation(self._gauge_t, self._gauge_eta,
@@ -675,15 +689,15 @@ class ReflectAbsorbEnv(WaveAbsorbEnv):
     ``r = -min(E_R / a_i^2, 4)``, a_i the incident wave's nominal amplitude and E_R the
     reflected waves' energy in amplitude-squared units: the waves travelling away from the wall
     at the incident frequency w, its half harmonics and harmonics up to 3 w (w/2, w, 3w/2, ...,
-    3w), separated from the incident ones at four gauges mid-tank (spaced 0.2, 1.4 and 2.2
-    depths: ``REFLECTION_GAUGE_DEPTHS_2T``, well conditioned for every column over the period
+    3w), separated from the incident ones at four gauges mid-tank (0.2, 1.4 and 2.2 depths
+    from the first: ``REFLECTION_GAUGE_DEPTHS_2T``, well conditioned for every column over the period
     range) over the last two incident periods (Mansard & Funke 1980 in the time domain,
     ``solver.diagnostics.regular_wave_separation``), each column corrected for the gauges'
     hat (+-2 dx: a 3 w wave reads at 0.68 of its amplitude at d/10), plus what that fit leaves
-    unexplained, 2 rms^2 (waves at any other frequency), so a wall that makes waves anywhere
-    in the spectrum pays for them. Counted (else 0) from T + (length + x_far) / c_g + 2 T on
+    unexplained, 2 rms^2 (waves at any other frequency, through the hat: above 3 w they count
+    only in part, a 4 w wave at 5 % of its energy at d/10 and T 1 s). Counted (else 0) from T + (length + x_far) / c_g + 2 T on
     (x_far the farthest gauge): the wall's reflection of the incident front has come back past
-    every gauge and filled the window (8.2-8.5 s at 0.3 m: about 235 counted steps). A still
+    every gauge and filled the window (8.25-8.6 s at 0.3 m: 229-236 counted steps). A still
     wall scores about -1 per counted step, a perfect absorber 0. ``info`` adds
     ``reflection_coefficient`` (w's |A_R| / |A_I|), ``reflected_amplitude``,
     ``incident_amplitude`` (m; these three None before the reward is counted),
@@ -717,12 +731,14 @@ class ReflectAbsorbEnv(WaveAbsorbEnv):
         scale = math.sqrt(depth / 0.3)
         Tr = (1.0 * scale, 1.4 * scale) if incident_period is None else incident_period
         Hr = (0.05 * depth, 0.07 * depth) if incident_height is None else incident_height
-        for fixed in ("disturbance", "reward", "incident_motion"):
+        for fixed in ("disturbance", "reward", "incident_motion", "incident_absorption",
+                      "reflection_window", "amplitude_range", "modes", "hump_start", "backend"):
             if fixed in kwargs:
-                raise ValueError(f"ReflectAbsorb fixes {fixed}; use WaveAbsorb-v1 to change it")
-        kwargs.setdefault("reflection_window", "two_periods")
-        kwargs.setdefault("incident_absorption", True)
+                raise ValueError(f"ReflectAbsorb fixes {fixed} (regular waves from an absorbing "
+                                 f"far paddle, the reflected reward over two periods, SPH); use "
+                                 f"WaveAbsorb-v1 with disturbance='paddle' to change it")
         super().__init__(render_mode, depth=depth, disturbance="paddle", reward="reflected",
                          incident_period=Tr, incident_height=Hr, max_stroke=max_stroke,
                          episode_seconds=episode_seconds, observe_rate=observe_rate,
-                         time_feature=time_feature, **kwargs)
+                         time_feature=time_feature, incident_absorption=True,
+                         reflection_window="two_periods", **kwargs)

@@ -81,3 +81,39 @@ def test_two_period_window_counts_half_harmonics_and_the_residual():
     # residual the ratio is 0.25, without the half harmonics 0.20)
     assert np.allclose(ratios[first:], kr1 ** 2 + krh ** 2 + kr4 ** 2, rtol=0.03)
     assert env._sep["kr"] == pytest.approx(kr1, rel=0.03)
+
+
+def test_two_period_window_reads_its_columns_back_through_the_gauge_hat():
+    """With the gauges' hat (half-width b) the columns are read back at their own wavenumber
+    (a wave at w/2 and one at w seen at sinc^2(k b / 2) of their amplitude count in full);
+    the residual's 4 w wave counts as the hat shows it."""
+    from solver.theory import wavenumber as k_of
+    period, d, H, dt, b = 1.2, 0.3, 0.018, 0.05, 0.06
+    a = 0.5 * H
+    w = 2 * math.pi / period
+    k1, kh, k4 = k_of(period, d), k_of(2 * period, d), k_of(period / 4, d)
+
+    def hat(k):
+        return np.sinc(k * b / (2 * math.pi)) ** 2
+    lam = 2 * math.pi / k1
+    x1 = 1.4 - lam / 8
+    gauges = (x1, x1 + 0.06, x1 + 0.42, x1 + 0.66)
+    kr1, krh, kr4 = 0.4, 0.3, 0.2
+
+    def eta(x, t):      # what a gauge of half-width b reads
+        return (hat(k1) * a * (math.cos(w * t + k1 * x + 0.3) + kr1 * math.cos(w * t - k1 * x - 1.0))
+                + hat(kh) * krh * a * math.cos(0.5 * w * t - kh * x + 0.7)
+                + hat(k4) * kr4 * a * math.cos(4 * w * t - k4 * x + 2.0))
+
+    env = SimpleNamespace(incident_period=period, dt=dt, depth=d, incident_height=H,
+                          reflection_gauges=gauges, reflection_window="two_periods",
+                          _count_from=5.0, _gauge_half_width=b,
+                          scene=SimpleNamespace(physics=SimpleNamespace(g=9.81)),
+                          _gauge_t=[], _gauge_eta=[], _refl=0.0, _sep=None, time=0.0)
+    env.elevation = lambda x: eta(x, env.time)
+    for n in range(200):
+        env.time = n * dt
+        WaveAbsorbEnv._record_gauges(env)
+    want = kr1 ** 2 + krh ** 2 + (hat(k4) * kr4) ** 2
+    assert hat(k4) < 0.6                              # the 4 w wave half hidden at d/10
+    assert env._refl == pytest.approx(want, rel=0.03)

@@ -51,3 +51,37 @@ def test_bad_input_names_the_parameter():
         steady_reflection_reference(1.2, 0.018, D, 0.0)
     with pytest.raises(ValueError, match="n must be even"):
         steady_reflection_reference(1.2, 0.018, D, 0.005, n=65)
+
+
+def test_acceleration_limit_binds_and_holds():
+    """With max_accel below what the short-stroke optimum uses (its squared-off motion; 3 m/s^2
+    never binds), the motion keeps it (second differences) and the ratio rises: 0.136 free,
+    0.216 at 0.1 m/s^2, less than a full-stroke sine's own w^2 S = 0.137."""
+    free = steady_reflection_reference(1.2, 0.018, D, 0.005, 0.3, 3.0)
+    ref = steady_reflection_reference(1.2, 0.018, D, 0.005, 0.3, 0.1)
+    x = ref.motion
+    h = 1.2 / len(x)
+    acc = (np.roll(x, -1) - 2 * x + np.roll(x, 1)) / h ** 2
+    assert np.max(np.abs(acc)) <= 0.1 * (1 + 1e-6)
+    assert ref.ratio > free.ratio + 0.05
+
+
+def test_gauge_hat_weighs_the_harmonics_above_the_fit():
+    """gauge_half_width: the harmonics above 3 w count through the hat's sinc^2 (what the
+    reward's residual reads), the fitted ones in full; the weighted optimum is lower (a
+    squarer motion pays less for its high harmonics) and equals its own objective recomputed
+    by FFT with those weights."""
+    b, S, T, H = 0.06, 0.005, 1.0, 0.015
+    a = 0.5 * H
+    plain = steady_reflection_reference(T, H, D, S, 0.3, 3.0)
+    ref = steady_reflection_reference(T, H, D, S, 0.3, 3.0, gauge_half_width=b)
+    assert ref.ratio < 0.5 * plain.ratio           # 0.0019 against 0.0090
+    x = ref.motion
+    X = np.fft.rfft(x) * 2 / len(x)
+    X[-1] *= 0.5
+
+    def weight(j):
+        k = theory.wavenumber(T / j, D)
+        return _m(T, j) * (np.sinc(k * b / (2 * math.pi)) ** 2 if j > 3 else 1.0)
+    J = abs(a + weight(1) * X[1]) ** 2 + sum(abs(weight(j) * X[j]) ** 2 for j in range(2, len(X)))
+    assert J / a ** 2 == pytest.approx(ref.ratio, rel=1e-6, abs=1e-10)
