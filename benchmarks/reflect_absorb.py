@@ -143,9 +143,16 @@ def summary(args):
 
 def resonance(args):
     from agents.baselines import Zero, rollout
+    import gymnasium as gym
+
+    import sph_gym  # noqa: F401
     for absorb in (False, True):
-        env = make(10, args.threads, incident_period=args.period, incident_height=args.height,
-                   incident_absorption=absorb, length=3.24)
+        # ReflectAbsorb-v0's tank and reward on WaveAbsorb-v1 (ReflectAbsorb fixes the far
+        # paddle's absorption)
+        env = gym.make("sph_gym/WaveAbsorb-v1", disturbance="paddle", reward="reflected",
+                       reflection_window="two_periods", incident_absorption=absorb,
+                       incident_period=args.period, incident_height=args.height, length=3.24,
+                       max_stroke=0.005, episode_seconds=20.0, dx=0.03, threads=args.threads)
         infos = []
         rollout(env, Zero(), seed=0, record=lambda e, o, i: infos.append(i))
         print(f"far paddle {'with' if absorb else 'without'} active absorption "
