@@ -222,6 +222,41 @@ class TunedAbsorber(Awas):
                          drift_time=dt)
 
 
+class ScheduledAbsorber(Awas):
+    """``TunedAbsorber`` with its gain scheduled on the episode's incident period (envs with
+    regular incident waves of a drawn period, ReflectAbsorb-v0): U = -g_f(T) sqrt(g/d)
+    eta_wall - X / drift_time, g_f interpolated linearly in T between the knots of
+    ``gain_schedule`` ((period s, gain factor), ...; held flat beyond them), tuned per knot
+    (``agents.registry.TUNED_BASELINES``; docs/results.md, "ReflectAbsorb-v0")."""
+
+    def __init__(self, env, gain_schedule=None, drift_time=None):
+        from agents.registry import tuned_settings
+        st = tuned_settings(env, "scheduled_absorber") if gain_schedule is None or drift_time is None else {}
+        sched = st.get("gain_schedule") if gain_schedule is None else gain_schedule
+        try:
+            knots = sorted((float(T), float(g)) for T, g in sched)
+        except (TypeError, ValueError):
+            knots = []
+        if not knots or not all(math.isfinite(T) and T > 0 and math.isfinite(g) and g > 0
+                                for T, g in knots):
+            raise ValueError(f"gain_schedule must be ((period s > 0, gain factor > 0), ...), "
+                             f"got {sched!r}")
+        self.gain_schedule = tuple(knots)
+        super().__init__(env, gain=1.0, drift_time=st.get("drift_time") if drift_time is None
+                         else drift_time)
+
+    def reset(self, obs=None, info=None):
+        super().reset(obs, info)
+        e = self.env
+        T = getattr(e, "incident_period", None)
+        if T is None:
+            raise ValueError("ScheduledAbsorber needs an env with an incident_period "
+                             "(regular incident waves)")
+        Ts, gs = zip(*self.gain_schedule)
+        self.gain_factor = float(np.interp(T, Ts, gs))
+        self.gain = self.gain_factor * math.sqrt(e.scene.physics.g / e.depth)
+
+
 class PlayedMotion:
     """Plays a wall velocity given at every sub-step end (``bound.velocity`` of
     ``sph_gym.bound.optimal_control_bound``) open loop: the command of each interval is the
@@ -282,7 +317,7 @@ def rollout(env, policy, seed=None, options=None, record=None):
 # every scripted policy by name (agents.registry.ENV_BASELINES says which an env is compared with)
 BASELINES = {"biesel_sine": BieselSine, "tuned_biesel": TunedBiesel,
              "linear_absorber": LinearAbsorber, "awas": Awas, "tuned_absorber": TunedAbsorber,
-             "zero": Zero}
+             "scheduled_absorber": ScheduledAbsorber, "zero": Zero}
 
 
 def _mpc(env):

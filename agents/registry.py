@@ -18,7 +18,8 @@ ENV_BASELINES = {
     "sph_gym/WaveAbsorb-v0": ("tuned_absorber", "linear_absorber", "zero"),
     "sph_gym/WaveAbsorb-v1": ("tuned_absorber", "linear_absorber", "zero"),
     "sph_gym/StrokeLimitedAbsorb-v0": ("tuned_absorber", "linear_absorber", "zero"),
-    "sph_gym/ReflectAbsorb-v0": ("tuned_absorber", "awas", "linear_absorber", "zero"),
+    "sph_gym/ReflectAbsorb-v0": ("tuned_absorber", "scheduled_absorber", "awas", "linear_absorber",
+                                 "zero"),
 }
 
 # baselines whose settings were tuned per environment on seeds apart from the evaluations'
@@ -32,13 +33,18 @@ ENV_BASELINES = {
 # seeds 0-9 in SPH (python benchmarks/tune_biesel.py); ReflectAbsorb-v0 on seeds 0-9 in SPH at
 # d/10 (python benchmarks/reflect_absorb.py tune: gain 0.5 sqrt(g/d) without re-centring,
 # -42.08, against the classic absorber's -67.37 and AWAS's at 0.6 of its period-tuned gain
-# -44.49; 0.4 -50.50, 0.6 -45.47)
+# -44.49; 0.4 -50.50, 0.6 -45.47), and its gain scheduled on the incident period (python
+# benchmarks/reflect_absorb.py tune-schedule, the period fixed at each knot, seeds 0-5: T 1.0 s
+# g_f 0.7 -12.50, 1.2 s 0.6 -40.76, 1.4 s 0.4 -67.50)
 TUNED_BASELINES = {
     "sph_gym/StrokeLimitedAbsorb-v0": {"tuned_absorber": {"gain_factor": 0.35, "drift_time": 4.0}},
     "sph_gym/WaveAbsorb-v0": {"tuned_absorber": {"gain_factor": 0.8, "drift_time": 3.0}},
     "sph_gym/WaveAbsorb-v1": {"tuned_absorber": {"gain_factor": 0.9, "drift_time": 0.0}},
     "sph_gym/WaveMachine-v0": {"tuned_biesel": {"ramp_periods": 0.25, "stroke_factor": 1.04}},
-    "sph_gym/ReflectAbsorb-v0": {"tuned_absorber": {"gain_factor": 0.5, "drift_time": 0.0}},
+    "sph_gym/ReflectAbsorb-v0": {
+        "tuned_absorber": {"gain_factor": 0.5, "drift_time": 0.0},
+        "scheduled_absorber": {"gain_schedule": ((1.0, 0.7), (1.2, 0.6), (1.4, 0.4)),
+                               "drift_time": 0.0}},
 }
 
 

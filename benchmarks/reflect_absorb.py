@@ -1,6 +1,7 @@
 """ReflectAbsorb-v0 (issue 12's reflected-wave task): tune its baseline, and its table.
 
     python benchmarks/reflect_absorb.py tune [--seeds 0-9] [--gains ...] [--taus ...]
+    python benchmarks/reflect_absorb.py tune-schedule [--knots 1.0 1.2 1.4] [--seeds 0-5]
     python benchmarks/reflect_absorb.py table [--episodes 30] [--seed 1000] [--d-over-dx 10]
         [--policies tuned_absorber awas linear_absorber zero] [--model run/model.zip ...]
         [--out benchmarks/results/reflect_absorb]
@@ -12,6 +13,8 @@ on seeds apart from the evaluation's, the absorber U = -g_f sqrt(g/d) eta_wall -
 a grid of g_f and tau (``agents.baselines.TunedAbsorber``'s family; tau 0 = no re-centring)
 and ``Awas`` with its gain tuned to the episode's period times a factor (``--awas-factors``,
 drift over 10 periods or ``--taus``); prints the mean return per cell and the best.
+``tune-schedule``: the same absorber (tau 0) with the incident period fixed at each knot (the
+height still drawn; the task's 3.24 m tank), a gain grid per knot: the knots of ``ScheduledAbsorber``'s schedule.
 ``table``: per policy and resolution, each seed's return and the steady reference
 (``sph_gym.bound.reflection_reference``: the least steady reflected energy within the wall's
 limits in linear theory, times the counted steps), written to reflect_absorb_d<N>.csv;
@@ -74,6 +77,27 @@ def tune(args):
         print(f"{name:>26}: {m:8.3f} +- {h:.3f}   ({time.perf_counter() - t0:.0f} s)", flush=True)
     best = max(rows)
     print(f"best: {best[1]} ({best[0]:.3f}) over seeds {args.seeds[0]}-{args.seeds[-1]}, SPH d/10")
+
+
+def tune_schedule(args):
+    from agents.baselines import Awas, rollout
+    sq = math.sqrt(9.81 / 0.3)
+    t0 = time.perf_counter()
+    best = []
+    for T in args.knots:
+        # the task's own tank (3.24 m: what its longest period sets), one period
+        env = make(10, args.threads, incident_period=T, length=3.24)
+        rows = []
+        for g in args.gains:
+            R = [rollout(env, Awas(env, gain=g * sq, drift_time=0.0), seed=s)[0] for s in args.seeds]
+            m, h = ci(R)
+            rows.append((m, g))
+            print(f"T {T:g} s, g_f {g:g}: {m:8.3f} +- {h:.3f}   ({time.perf_counter() - t0:.0f} s)",
+                  flush=True)
+        m, g = max(rows)
+        best.append((T, g))
+        print(f"  best at T {T:g} s: g_f {g:g} ({m:.3f})")
+    print(f"gain_schedule: {best} (seeds {args.seeds[0]}-{args.seeds[-1]}, SPH d/10)")
 
 
 def table(args):
@@ -172,6 +196,11 @@ def main():
     t.add_argument("--taus", type=float, nargs="+", default=[0.0, 1.0, 2.0, 4.0])
     t.add_argument("--awas-factors", type=float, nargs="*", default=[0.7, 0.85, 1.0])
     t.add_argument("--threads", type=int, default=1)
+    ts = sub.add_parser("tune-schedule")
+    ts.add_argument("--knots", type=float, nargs="+", default=[1.0, 1.2, 1.4])
+    ts.add_argument("--gains", type=float, nargs="+", default=[0.4, 0.5, 0.6, 0.8, 1.0])
+    ts.add_argument("--seeds", type=seeds_arg, default=list(range(6)))
+    ts.add_argument("--threads", type=int, default=1)
     b = sub.add_parser("table")
     b.add_argument("--episodes", type=int, default=30)
     b.add_argument("--seed", type=int, default=1000)
@@ -189,7 +218,8 @@ def main():
     r.add_argument("--height", type=float, default=0.018)
     r.add_argument("--threads", type=int, default=1)
     args = p.parse_args()
-    {"tune": tune, "table": table, "summary": summary, "resonance": resonance}[args.cmd](args)
+    {"tune": tune, "tune-schedule": tune_schedule, "table": table, "summary": summary,
+     "resonance": resonance}[args.cmd](args)
 
 
 if __name__ == "__main__":

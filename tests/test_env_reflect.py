@@ -103,3 +103,18 @@ def test_bad_settings_name_the_parameter():
     with pytest.raises(ValueError, match="two periods"):
         reflection_reference(gym.make("sph_gym/WaveAbsorb-v1", disturbance="paddle",
                                       reward="reflected"))
+
+
+def test_scheduled_absorber_interpolates_its_gain_on_the_period():
+    from agents.baselines import ScheduledAbsorber
+    env = gym.make("sph_gym/ReflectAbsorb-v0")
+    pol = ScheduledAbsorber(env)                  # the tuned knots of agents.registry
+    obs, info = env.reset(seed=0)
+    pol.reset(obs, info)
+    T = env.unwrapped.incident_period
+    Ts, gs = zip(*pol.gain_schedule)
+    assert pol.gain_factor == pytest.approx(np.interp(T, Ts, gs))
+    assert min(gs) <= pol.gain_factor <= max(gs)
+    assert pol.gain == pytest.approx(pol.gain_factor * np.sqrt(9.81 / 0.3), rel=1e-3)
+    with pytest.raises(ValueError, match="gain_schedule"):
+        ScheduledAbsorber(env, gain_schedule=((1.0, -0.5),), drift_time=0.0)
