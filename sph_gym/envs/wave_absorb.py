@@ -538,8 +538,8 @@ class WaveAbsorbEnv(FlumeEnv):
         b = getattr(self, "_gauge_half_width", None)
         if b:
             # the gauges read the surface through a hat of half-width b, whose transfer at
-            # wavenumber k is sinc^2(k b / 2): at d/10 a 3 w wave reads at 0.68 of its
-            # amplitude, 2 w at 0.93; each column is read back at its own wavenumber
+            # wavenumber k is sinc^2(k b / 2): at d/10 and T 1 s a 3 w wave reads at 0.66 of
+            # its amplitude; each column is read back at its own wavenumber
             ks = np.array([wavenumber(T / n, self.depth, self.scene.physics.g)
                            for n in range(1, harmonics + 1)])
             a_r = a_r / np.sinc(ks * b / (2 * math.pi)) ** 2
@@ -668,10 +668,11 @@ class ReflectAbsorbEnv(WaveAbsorbEnv):
     sends regular waves toward the agent's wall at x = 0 and takes out what comes back, so the
     tank does not resonate and every wave measured travelling away from the wall was made or
     reflected by it. Each episode draws the incident period from ``incident_period`` (1.0-1.4 s
-    at 0.3 m, k d 1.4-0.85) and its height from ``incident_height`` (0.05-0.07 d). The wall's
+    at 0.3 m, k d 1.37-0.88) and its height from ``incident_height`` (0.05-0.07 d). The wall's
     stroke is +-5 mm, where cancelling the reflection takes +-6 to +-12 mm (a_i / m, Biesel's
-    m = H/S): the classic absorber saturates (Kr 0.26 / 0.53 in SPH at d/10 at T 1.11 / 1.38
-    s); a still wall reflects the waves whole (Kr 0.92-1.0). The best steady motion within
+    m = H/S): the classic absorber saturates (Kr 0.21-0.66 in SPH at d/10 over the
+    evaluation seeds 1000-1029, at the last step); a still wall reflects the waves whole (Kr
+    0.90-0.98). The best steady motion within
     the stroke (``sph_gym.bound.reflection_reference``) is the task's reference.
 
     ## Action Space
@@ -693,7 +694,7 @@ class ReflectAbsorbEnv(WaveAbsorbEnv):
     from the first: ``REFLECTION_GAUGE_DEPTHS_2T``, well conditioned for every column over the period
     range) over the last two incident periods (Mansard & Funke 1980 in the time domain,
     ``solver.diagnostics.regular_wave_separation``), each column corrected for the gauges'
-    hat (+-2 dx: a 3 w wave reads at 0.68 of its amplitude at d/10), plus what that fit leaves
+    hat (+-2 dx: a 3 w wave reads at 0.66 of its amplitude at d/10 and T 1 s), plus what that fit leaves
     unexplained, 2 rms^2 (waves at any other frequency, through the hat: above 3 w they count
     only in part, a 4 w wave at 5 % of its energy at d/10 and T 1 s). Counted (else 0) from T + (length + x_far) / c_g + 2 T on
     (x_far the farthest gauge): the wall's reflection of the incident front has come back past
