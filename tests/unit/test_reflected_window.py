@@ -13,6 +13,16 @@ from solver.theory import wavenumber
 from sph_gym.envs.wave_absorb import WaveAbsorbEnv
 
 
+def _fake_env(eta, period, dt, d, H, gauges, **extra):
+    """The attributes WaveAbsorbEnv._record_gauges reads, with the gauges reading eta(x, t)."""
+    env = SimpleNamespace(incident_period=period, dt=dt, depth=d, incident_height=H,
+                          reflection_gauges=gauges,
+                          scene=SimpleNamespace(physics=SimpleNamespace(g=9.81)),
+                          _gauge_t=[], _gauge_eta=[], _refl=0.0, _sep=None, time=0.0, **extra)
+    env.elevation = lambda x: eta(x, env.time)
+    return env
+
+
 @pytest.mark.parametrize("period", [1.2, 1.23, 1.26, 1.549])
 def test_window_fills_and_reads_kr(period):
     d, H, dt, kr = 0.3, 0.018, 0.05, 0.5
@@ -24,11 +34,7 @@ def test_window_fills_and_reads_kr(period):
     def eta(x, t):      # incident toward -x, reflected toward +x, amplitude H/2 and kr H/2
         return 0.5 * H * (math.cos(w * t + k * x + 0.3) + kr * math.cos(w * t - k * x - 1.0))
 
-    env = SimpleNamespace(incident_period=period, dt=dt, depth=d, incident_height=H,
-                          reflection_gauges=gauges, scene=SimpleNamespace(
-                              physics=SimpleNamespace(g=9.81)),
-                          _gauge_t=[], _gauge_eta=[], _refl=0.0, _sep=None, time=0.0)
-    env.elevation = lambda x: eta(x, env.time)
+    env = _fake_env(eta, period, dt, d, H, gauges)
     ratios = []
     for n in range(200):
         env.time = n * dt
@@ -62,12 +68,8 @@ def test_two_period_window_counts_half_harmonics_and_the_residual():
                 + krh * a * math.cos(0.5 * w * t - kh * x + 0.7)
                 + kr4 * a * math.cos(4 * w * t - k4 * x + 2.0))
 
-    env = SimpleNamespace(incident_period=period, dt=dt, depth=d, incident_height=H,
-                          reflection_gauges=gauges, reflection_window="two_periods",
-                          _count_from=5.0,
-                          scene=SimpleNamespace(physics=SimpleNamespace(g=9.81)),
-                          _gauge_t=[], _gauge_eta=[], _refl=0.0, _sep=None, time=0.0)
-    env.elevation = lambda x: eta(x, env.time)
+    env = _fake_env(eta, period, dt, d, H, gauges, reflection_window="two_periods",
+                    _count_from=5.0)
     ratios = []
     for n in range(200):
         env.time = n * dt
@@ -105,12 +107,8 @@ def test_two_period_window_reads_its_columns_back_through_the_gauge_hat():
                 + hat(kh) * krh * a * math.cos(0.5 * w * t - kh * x + 0.7)
                 + hat(k4) * kr4 * a * math.cos(4 * w * t - k4 * x + 2.0))
 
-    env = SimpleNamespace(incident_period=period, dt=dt, depth=d, incident_height=H,
-                          reflection_gauges=gauges, reflection_window="two_periods",
-                          _count_from=5.0, _gauge_half_width=b,
-                          scene=SimpleNamespace(physics=SimpleNamespace(g=9.81)),
-                          _gauge_t=[], _gauge_eta=[], _refl=0.0, _sep=None, time=0.0)
-    env.elevation = lambda x: eta(x, env.time)
+    env = _fake_env(eta, period, dt, d, H, gauges, reflection_window="two_periods",
+                    _count_from=5.0, _gauge_half_width=b)
     for n in range(200):
         env.time = n * dt
         WaveAbsorbEnv._record_gauges(env)
