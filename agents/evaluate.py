@@ -6,8 +6,11 @@ The model is an SB3 .zip (agents.train) or an RLlib checkpoint folder (agents.rl
 deterministic action). Reads config.json (and vecnormalize.pkl, if any) beside the model (and wraps the model's env
 as training did, e.g. a residual on the linear absorber), runs N episodes of the
 model and of the baselines (WaveMachine: Biesel sine and zero action; WaveAbsorb: linear
-absorber and zero action) on seeds S..S+N-1, prints mean +- std returns, and writes a
-comparison plot (PNG), the returns (CSV), the training curve (PNG, from EvalCallback's
+absorber and zero action) on seeds S..S+N-1, prints mean +- std returns (and, where the env
+reports ``info["steady_state"]`` -- WaveMachine -- the steady-state score: the mean reward over
+the steps once the wave has arrived and the reward's window has filled), and writes a
+comparison plot (PNG), the returns and steady-state scores (CSV: policy, seed, return,
+steady_state_score, the last empty where there is none), the training curve (PNG, from EvalCallback's
 evaluations.npz beside the model) and a video of the model's first episode.
 """
 import argparse
@@ -113,7 +116,7 @@ def main(argv=None):
     import gymnasium as gym
     import numpy as np
     import sph_gym  # noqa: F401
-    from agents.baselines import rollout
+    from agents.baselines import rollout, steady_state_score
     from agents.registry import make_baselines
     folder = os.path.dirname(os.path.abspath(args.model))
     agent, cfg, cfg_path = load_agent(args.model)
@@ -136,18 +139,26 @@ def main(argv=None):
     if spec is not None:
         print(f"the model acts through {spec} (as in training); the baselines act directly")
     returns = {name: [] for name in policies}
+    # the steady-state score (mean reward once the wave is there, WaveMachine's
+    # info["steady_state"]; NaN for envs without it or episodes that end before it)
+    steady = {name: [] for name in policies}
     for name, pol in policies.items():
         for ep in range(args.episodes):
-            R, n, _ = rollout(model_env if name == cfg["algo"] else env, pol, seed=args.seed + ep)
+            R, S = steady_state_score(model_env if name == cfg["algo"] else env, pol, seed=args.seed + ep)
             returns[name].append(R)
+            steady[name].append(S)
     with open(os.path.join(out, "evaluation.csv"), "w", newline="") as f:
         w = csv.writer(f)
-        w.writerow(["policy", "seed", "return"])
+        w.writerow(["policy", "seed", "return", "steady_state_score"])
         for name, rs in returns.items():
             for ep, R in enumerate(rs):
-                w.writerow([name, args.seed + ep, f"{R:.4f}"])
+                S = steady[name][ep]
+                w.writerow([name, args.seed + ep, f"{R:.4f}", "" if np.isnan(S) else f"{S:.6f}"])
     for name, rs in returns.items():
-        print(f"{name:>16}: return {np.mean(rs):8.2f} +- {np.std(rs):6.2f} over {len(rs)} episodes")
+        ss = np.asarray(steady[name])
+        extra = (f"; steady-state score {np.mean(ss):.4f} +- {np.std(ss):.4f}"
+                 if not np.isnan(ss).any() else "")
+        print(f"{name:>16}: return {np.mean(rs):8.2f} +- {np.std(rs):6.2f} over {len(rs)} episodes{extra}")
     _plot(os.path.join(out, "evaluation.png"), returns, env_id)
     curve = os.path.join(folder, "evaluations.npz")
     if os.path.exists(curve):

@@ -1,14 +1,17 @@
 """How much room the linear absorber leaves on WaveAbsorb-v0: its return against variants of
-itself (gain, deadband) on held-out seeds, and against a transit bound.
+itself (gain, deadband) on held-out seeds, and against a transit estimate (not a bound).
 
     python benchmarks/absorber_variants.py [--seeds 2000-2007] [--out benchmarks/results]
 
-The transit bound: a perfect absorber still has to wait for the energy to reach the wall at
+The transit estimate: a perfect absorber still has to wait for the energy to reach the wall at
 the group velocity c_g. A slosh mode is two progressive waves, one heading for the wall
 (gone after L/c_g), one heading away (gone after 2L/c_g); with surface energy half the wave
 energy, the return is about -(1/2) (1/dt) * (integral of the remaining fraction over time)
 = -L / (2 c_g dt) = -10 L/c_g at dt = 0.05 s. SPH's numerical damping takes energy out as well, so
-measured returns can beat it; it says how much of the return no controller can avoid.
+measured returns can beat it. It is NOT a bound even without damping: in linear theory the
+linear absorber itself beats it (mode 1: -8.98 against -9.10), because the wall acts on the
+surface at once and the long components travel at up to sqrt(g d), faster than c_g. The
+optimal-control bound is ``sph_gym.bound`` (a QP on the linear modal model).
 Writes absorber_variants.md and .csv.
 """
 import argparse
@@ -20,7 +23,7 @@ import time
 HERE = os.path.dirname(os.path.abspath(__file__))
 
 
-def transit_bound(mode, length, depth, dt):
+def transit_estimate(mode, length, depth, dt):
     from solver import theory
     k = mode * math.pi / length
     T = 2 * math.pi / math.sqrt(9.81 * k * math.tanh(k * depth))
@@ -57,7 +60,7 @@ def main(argv=None):
                 modes.append(info["mode"])
         rows.append((name, float(np.mean(R)), float(np.std(R))))
         print(f"{name:>40}: {rows[-1][1]:8.3f} +- {rows[-1][2]:.3f}", flush=True)
-    bound = float(np.mean([transit_bound(m, e.length, e.depth, e.dt) for m in modes]))
+    bound = float(np.mean([transit_estimate(m, e.length, e.depth, e.dt) for m in modes]))
     base = rows[1][1]
     os.makedirs(a.out, exist_ok=True)
     with open(os.path.join(a.out, "absorber_variants.csv"), "w", newline="") as f:
@@ -68,7 +71,7 @@ def main(argv=None):
           f"`python benchmarks/absorber_variants.py` ({time.perf_counter() - t0:.0f} s)\n",
           "| policy | return | better than gain 1 by |", "|---|---|---|"]
     md += [f"| {n} | {m:.2f} +- {s:.2f} | {100 * (m - base) / abs(base):+.1f} % |" for n, m, s in rows]
-    md.append(f"| transit bound (ideal absorber, no damping) | {bound:.2f} | {100 * (bound - base) / abs(base):+.1f} % |")
+    md.append(f"| transit estimate (not a bound: see the docstring) | {bound:.2f} | {100 * (bound - base) / abs(base):+.1f} % |")
     with open(os.path.join(a.out, "absorber_variants.md"), "w") as f:
         f.write("\n".join(md) + "\n")
     print("\n".join(md))

@@ -62,6 +62,28 @@ def test_train_smoke_save_load_evaluate(algo, tmp_path):
     assert set(rows) == {algo, *baseline_names("sph_gym/WaveMachine-v0")}
     R0, *_ = rollout(gym.make("sph_gym/WaveMachine-v0", episode_seconds=1.0), Zero(), seed=1000)
     assert rows["zero"] == (1000, pytest.approx(R0, abs=1e-4))
+    if algo == "ppo":
+        # the steady-state score beside the return: empty where a 1 s episode ends before the
+        # wave arrives, and over a 5 s episode (the tuned sine's wave reaches the probe and the
+        # window fills within it) what agents.baselines.steady_state_score gives for the seed
+        from agents.baselines import make_baseline, steady_state_score
+        with open(out / "evaluation.csv") as f:
+            assert all(r["steady_state_score"] == "" for r in csv.DictReader(f))
+        ev5 = tmp_path / "ev5"
+        stdout = run(["agents.evaluate", "--model", str(out / "model.zip"), "--episodes", "1",
+                      "--no-video", "--out", str(ev5), "--env-kwargs", '{"episode_seconds": 5.0}'])
+        assert "steady-state score" in stdout
+        with open(ev5 / "evaluation.csv") as f:
+            got = {r["policy"]: (float(r["return"]), float(r["steady_state_score"])) for r in csv.DictReader(f)}
+        env5 = gym.make("sph_gym/WaveMachine-v0", episode_seconds=5.0)
+        R5, S5 = steady_state_score(env5, make_baseline("tuned_biesel", env5), seed=1000)
+        assert got["tuned_biesel"] == (pytest.approx(R5, abs=1e-4), pytest.approx(S5, abs=1e-6))
+        assert -1.01 <= S5 <= 0 and got["zero"][1] < S5 - 0.3    # no wave: the reward's floor
+        sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "benchmarks"))
+        from paired_returns import paired
+        paired(str(ev5 / "evaluation.csv"), "tuned_biesel", "steady_state_score")
+        with pytest.raises(SystemExit, match="has no steady_state_score"):
+            paired(str(out / "evaluation.csv"), "tuned_biesel", "steady_state_score")
 
 
 def test_sine_script(tmp_path):
