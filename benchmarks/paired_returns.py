@@ -30,9 +30,10 @@ def paired(path, baseline, metric="return"):
         R.setdefault(r["policy"], {})[int(r["seed"])] = float(r[metric])
     if baseline not in R:
         raise SystemExit(f"{path} has no policy {baseline!r} (it has {sorted(R)})")
+    nd = 3 if metric == "return" else 4          # a steady-state score is a mean step reward
     seeds = sorted(R[baseline])
     t = np.array([R[baseline][s] for s in seeds])
-    print(f"\n{path} ({len(seeds)} seeds {seeds[0]}-{seeds[-1]}; baseline {baseline} {t.mean():.3f})")
+    print(f"\n{path} ({len(seeds)} seeds {seeds[0]}-{seeds[-1]}; baseline {baseline} {t.mean():.{nd}f})")
     print(f"| policy | {metric} | gain over {baseline} (paired, ± 95 %) | seeds above |")
     print("|---|---|---|---|")
     for name, byseed in R.items():
@@ -41,9 +42,9 @@ def paired(path, baseline, metric="return"):
         a = np.array([byseed[s] for s in seeds])
         d = a - t
         # one seed has no interval
-        h = (f"{stats.t.ppf(0.975, len(d) - 1) * d.std(ddof=1) / math.sqrt(len(d)):.3f}"
+        h = (f"{stats.t.ppf(0.975, len(d) - 1) * d.std(ddof=1) / math.sqrt(len(d)):.{nd}f}"
              if len(d) > 1 else "n/a")
-        print(f"| {name} | {a.mean():.3f} | {d.mean():+.3f} ± {h} "
+        print(f"| {name} | {a.mean():.{nd}f} | {d.mean():+.{nd}f} ± {h} "
               f"({100 * d.mean() / abs(t.mean()):+.1f} %) | {int(np.sum(d > 0))} of {len(d)} |")
 
 

@@ -70,6 +70,29 @@ def column_heights(sim, centres, half_width):
     return out / sim.scene.width + sim.scene.tank_lo[-1]
 
 
+def surface_rates(sim, x_edges, eps=1e-6):
+    """d/dt of ``surface_heights`` (m/s) at the current state, from the particles' velocities:
+    the hat sums with every particle moved by +-eps seconds of its velocity, differenced
+    (the sums are piecewise linear in the positions, so this is the exact rate unless a
+    particle crosses a hat's kink within eps s). The end walls' fold lines are held where
+    they are (exact while the walls are at rest, as at an environment's reset) and the
+    particles' volumes m/rho as they are (the density's own rate is left out)."""
+    e = np.asarray(x_edges, dtype=float)
+    if e.ndim != 1 or len(e) < 2 or not np.all(np.diff(e) > 0):
+        raise ValueError("x_edges must be an increasing 1-D sequence of at least 2 values")
+    if not eps > 0:
+        raise ValueError(f"eps must be > 0 s, got {eps!r}")
+    pt = sim.particles
+    centres = np.ascontiguousarray(0.5 * (e[1:] + e[:-1]))
+    b = bin_half_width(sim, float(np.max(np.diff(e))))
+    vol = sim.mass / pt.rho
+    lo, hi = wall_extent(sim, pt.x[:, -1])
+    order = np.argsort(centres, kind="stable")
+    sums = [_hat_sums(np.ascontiguousarray(pt.x[:, 0] + sign * eps * pt.v[:, 0]), lo, hi, vol,
+                      centres, order, float(b)) for sign in (1.0, -1.0)]
+    return (sums[0] - sums[1]) / (2.0 * eps) / sim.scene.width
+
+
 def bin_half_width(sim, bin_width):
     """The hat half-width for bins ``bin_width`` m wide: the bin width or 2 dx, whichever is
     larger, rounded up to a whole number of dx."""

@@ -384,6 +384,11 @@ class Simulation:
         """Free-surface height above the floor (m) in each x bin (width-averaged in 3-D)."""
         return diagnostics.surface_heights(self, x_edges)
 
+    def surface_rates(self, x_edges):
+        """d/dt of ``surface_heights`` (m/s) now, from the particles' velocities
+        (``diagnostics.surface_rates``)."""
+        return diagnostics.surface_rates(self, x_edges)
+
     def probe(self, x, half_width=None):
         """Free-surface height above the floor (m) at position x (hat-weighted over
         +-half_width, default 2 dx)."""

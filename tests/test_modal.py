@@ -318,3 +318,55 @@ def test_flap_absorber_uses_the_flaps_gain():
         new = rollout(env, LinearAbsorber(env), seed=0, options=o)[0]
         old = rollout(env, LinearAbsorber(env, gain=0.5), seed=0, options=o)[0]
         assert new > old, (mode, new, old)
+
+
+def test_reset_rate_velocity_sees_a_rising_mode_at_reset():
+    """reset_rate="velocity": the first observation's rates are the surface's instantaneous
+    rate, so modes that start flat and rising differ at reset (with "zero" they read the same)
+    and the rate matches the first interval's finite difference (a sin(w t) start: within
+    (w dt)^2 / 6 of it, plus the untouched higher modes' share)."""
+    nb = 32
+    first = {}
+    for reset_rate in ("zero", "velocity"):
+        env = gym.make("sph_gym/WaveAbsorb-v1", backend="linear", reset_rate=reset_rate)
+        e = env.unwrapped
+        obs = {m: env.reset(seed=0, options={"mode": m, "relative_amplitude": 0.05})[0]
+               for m in (1, 2, 3)}
+        first[reset_rate] = obs
+        if reset_rate == "velocity":
+            for m in (1, 2, 3):
+                env.reset(seed=0, options={"mode": m, "relative_amplitude": 0.05})
+                eta0 = e.heights().copy()
+                r0 = obs[m][nb:2 * nb].astype(float)
+                env.step(np.zeros(1, np.float32))
+                fd = (e.heights() - eta0) / e.dt / math.sqrt(9.81 * 0.3)
+                w = e.tank.omega[m - 1]
+                assert np.max(np.abs(r0 - fd)) <= 0.05 * np.max(np.abs(fd)) + 1e-6, (m, w * e.dt)
+                assert np.max(np.abs(r0)) > 1e-3
+    for m in (2, 3):
+        assert np.array_equal(first["zero"][1], first["zero"][m])          # the defect
+        assert np.max(np.abs(first["velocity"][1] - first["velocity"][m])) > 1e-3
+    with pytest.raises(ValueError, match="reset_rate must be one of"):
+        gym.make("sph_gym/WaveAbsorb-v1", backend="linear", reset_rate="fd")
+    with pytest.raises(ValueError, match="needs observe_rate=True"):
+        gym.make("sph_gym/WaveAbsorb-v0", backend="linear", reset_rate="velocity")
+
+
+def test_sph_surface_rates_follow_the_surface():
+    """In SPH the particles' velocities give the bins' rate: at the reset of a rising mode 1
+    it matches the first interval's finite difference of the heights (zero wall action), and
+    in the settled still tank it is the ripple's, small against the mode's."""
+    env = gym.make("sph_gym/WaveAbsorb-v1", reset_rate="velocity", threads=1)
+    e = env.unwrapped
+    nb = e.n_bins
+    obs, _ = env.reset(seed=0, options={"mode": 1, "relative_amplitude": 0.06})
+    r0 = obs[nb:2 * nb].astype(float)
+    eta0 = e.heights().copy()
+    env.step(np.zeros(1, np.float32))
+    fd = (e.heights() - eta0) / e.dt / math.sqrt(9.81 * 0.3)
+    corr = np.corrcoef(r0, fd)[0, 1]
+    scale = np.dot(r0, fd) / np.dot(fd, fd)
+    assert corr > 0.98 and 0.9 < scale < 1.1, (corr, scale)
+    e.sim.restore(e._settled)
+    still = e.sim.surface_rates(e.x_edges) / math.sqrt(9.81 * 0.3)
+    assert np.max(np.abs(still)) < 0.1 * np.max(np.abs(r0))

@@ -29,6 +29,10 @@ WALL_GAUGE_DX = 2         # the absorbers' gauge: this many dx in front of the p
 # what steps the water: the SPH solver, or the linear modal model of a closed tank
 # (solver.modal: potential flow, thousands of env steps per second, for cheap pre-training)
 BACKENDS = ("sph", "linear")
+# the first observation's surface rate (there is no interval before it): "zero", or
+# "velocity", the instantaneous d eta/dt from the particles' velocities (the modes' on the
+# linear backend) -- a disturbance that starts flat and rising is then seen at reset
+RESET_RATES = ("zero", "velocity")
 
 
 class FlumeEnv(gym.Env):
@@ -42,7 +46,7 @@ class FlumeEnv(gym.Env):
                  max_speed=0.3, max_accel=3.0, settle_seconds=1.0, cache_dir=None,
                  threads=None, render_width=960, reference_period=1.0, far_paddle=None,
                  backend="sph", linear_modes=32, linear_zeta=0.0, linear_substep=0.01,
-                 observe_rate=False, time_feature=False):
+                 observe_rate=False, time_feature=False, reset_rate="zero"):
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise ValueError(f"render_mode must be one of {self.metadata['render_modes']} or None, "
                              f"got {render_mode!r}")
@@ -99,7 +103,12 @@ class FlumeEnv(gym.Env):
         for name, flag in (("observe_rate", observe_rate), ("time_feature", time_feature)):
             if not isinstance(flag, bool):
                 raise ValueError(f"{name} must be True or False, got {flag!r}")
+        check_choice("reset_rate", reset_rate, RESET_RATES)
+        if reset_rate != "zero" and not observe_rate:
+            raise ValueError(f"reset_rate={reset_rate!r} sets the surface rate of the first "
+                             "observation: it needs observe_rate=True")
         self.observe_rate, self.time_feature = observe_rate, time_feature
+        self.reset_rate = reset_rate
         self.render_mode = render_mode
         self._render_width = render_width
         pre = PRESETS[preset]
@@ -257,10 +266,16 @@ class FlumeEnv(gym.Env):
         eta = eta_m / self.depth
         parts = [eta]
         if self.observe_rate:
-            # the surface's rate over the last interval (zero at reset): with the elevations
-            # it gives the modes' phases, which one height field alone does not
-            prev = eta_m if self._eta_prev is None else self._eta_prev
-            parts.append((eta_m - prev) / self.dt / math.sqrt(G * self.depth))
+            # the surface's rate over the last interval: with the elevations it gives the
+            # modes' phases, which one height field alone does not; at reset zero, or the
+            # instantaneous rate (reset_rate="velocity")
+            if self._eta_prev is not None:
+                rate = (eta_m - self._eta_prev) / self.dt
+            elif self.reset_rate == "velocity":
+                rate = self.sim.surface_rates(self.x_edges)
+            else:
+                rate = np.zeros_like(eta_m)
+            parts.append(rate / math.sqrt(G * self.depth))
         self._eta_prev = eta_m
         xw, vw = self.wall()
         parts.append([xw / self.max_stroke, vw / self.max_speed])

@@ -170,7 +170,11 @@ class WaveAbsorbEnv(FlumeEnv):
     default (1, 2, 3)), ``reward`` ("surface", "surface_waves", "modal_energy": the linear model's exact
     wave energy, kinetic included, for training on ``backend="linear"``, or "reflected": see
     Rewards), ``observe_rate`` and
-    ``time_feature`` (see Versions), ``hump_start`` ("rising" or "raised"; how the "hump"
+    ``time_feature`` (see Versions), ``reset_rate`` ("zero", the default, or "velocity": the
+    first observation's rates, for which there is no interval yet, are the surface's
+    instantaneous rate from the particles' velocities (the modes' on the linear backend), so a
+    mode that starts flat and rising is seen at reset; with "zero" every "slosh" start gives
+    the same first observation; needs ``observe_rate``), ``hump_start`` ("rising" or "raised"; how the "hump"
     disturbance starts, see Starting State), ``backend`` ("sph" or "linear": the modal model of
     ``solver.modal``, with ``linear_modes`` (32), ``linear_zeta`` (0) and ``linear_substep``
     (0.01 s); "slosh" and "hump" only), and for "paddle" ``incident_height`` (m, below half
@@ -613,7 +617,7 @@ class StrokeLimitedAbsorbEnv(WaveAbsorbEnv):
     | index | observation | range |
     |---|---|---|
     | 0 ... n_bins-1 | surface elevation eta/d per bin | [-1, 3] |
-    | n_bins ... 2 n_bins-1 | surface rate (d eta/dt) / sqrt(g d) over the last interval (0 at reset) | [-3, 3] |
+    | n_bins ... 2 n_bins-1 | surface rate (d eta/dt) / sqrt(g d) over the last interval (at reset 0, or the instantaneous rate with ``reset_rate="velocity"``) | [-3, 3] |
     | 2 n_bins | wall position / max_stroke | [-1, 1] |
     | 2 n_bins + 1 | wall velocity / max_speed | [-1, 1] |
     | 2 n_bins + 2 | time / episode_seconds | [0, 1] |
