@@ -67,7 +67,8 @@ class WaveMachineEnv(FlumeEnv):
     ``paddle``, ``control_dt`` s, ``episode_seconds`` s, ``n_bins``, ``preset``,
     ``max_stroke`` / ``max_speed`` / ``max_accel`` (default: 1.5x what the largest Biesel
     target needs), ``cache_dir``, ``threads``, ``observe_rate`` (append the bins' rates
-    (d eta/dt)/sqrt(g d) after the elevations) and ``time_feature`` (append time /
+    (d eta/dt)/sqrt(g d) after the elevations; ``reset_rate`` "zero" (default) or "velocity":
+    the first observation's, from the particles' velocities) and ``time_feature`` (append time /
     episode_seconds after the paddle's state); ``backend="linear"`` is refused: the modal
     model has no absorbing zone):
     * ``height_range`` (m), default (0.04, 0.12) x depth; must stay below 0.8x the breaking
