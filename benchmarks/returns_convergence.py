@@ -22,31 +22,27 @@ import numpy as np
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 R = "benchmarks/results/"
-SL = R + "stroke_limited_distill_session30/"
-# (label, policy, d/10, d/20, d/30): the baselines (and agents) of issue 12's tasks, seeds 1000-1009
-DEFAULT_ROWS = [
-    ("WaveMachine-v0", "tuned_biesel", R + "ppo_wm_tuned_session28_d10/evaluation.csv",
-     R + "ppo_wm_tuned_session28_d20/evaluation.csv", R + "ppo_wm_tuned_session30_d30/evaluation.csv"),
-    ("WaveMachine-v0", "biesel_sine", R + "ppo_wm_tuned_session28_d10/evaluation.csv",
-     R + "ppo_wm_tuned_session28_d20/evaluation.csv", R + "ppo_wm_tuned_session30_d30/evaluation.csv"),
-    ("WaveMachine-v0", "zero", R + "ppo_wm_tuned_session28_d10/evaluation.csv",
-     R + "ppo_wm_tuned_session28_d20/evaluation.csv", R + "ppo_wm_tuned_session30_d30/evaluation.csv"),
-    ("WaveMachine-v0", "ppo", R + "ppo_wm_tuned_session28_d10/evaluation.csv",
-     R + "ppo_wm_tuned_session28_d20/evaluation.csv", R + "ppo_wm_tuned_session30_d30/evaluation.csv"),
-    ("StrokeLimitedAbsorb-v0", "tuned_absorber", SL + "d10_seeds_*/stroke_limited_sph_10.csv",
-     R + "stroke_limited_c07_d20/seeds_*/stroke_limited_sph_20.csv", SL + "d30_seeds_*/stroke_limited_sph_30.csv"),
-    ("StrokeLimitedAbsorb-v0", "distill_StrokeLimitedAbsorb-v0_session13", SL + "d10_seeds_*/stroke_limited_sph_10.csv",
-     R + "stroke_limited_c07_d20/seeds_*/stroke_limited_sph_20.csv", SL + "d30_seeds_*/stroke_limited_sph_30.csv"),
-    ("StrokeLimitedAbsorb-v0", "distill_s30", SL[:-1] + "_new/stroke_limited_sph_10_seeds_1000-1029.csv",
-     SL[:-1] + "_new/stroke_limited_sph_20_seeds_1000-1009.csv", SL[:-1] + "_new/stroke_limited_sph_30_seeds_1000-1009.csv"),
-    ("WaveAbsorb-v1", "tuned_absorber", R + "wave_absorb_v1_session28/stroke_limited_sph_10.csv",
-     R + "wave_absorb_v1_session28_d20/stroke_limited_sph_20.csv",
-     R + "wave_absorb_v1_session28_d30/stroke_limited_sph_30.csv"),
-    ("ReflectAbsorb-v0", "tuned_absorber", R + "reflect_absorb_session29/reflect_absorb_d10.csv",
-     R + "reflect_absorb_session29/reflect_absorb_d20.csv", R + "reflect_absorb_session29/reflect_absorb_d30.csv"),
-    ("ReflectAbsorb-v0", "ppo_reflect", R + "reflect_absorb_session29/reflect_absorb_d10.csv",
-     R + "reflect_absorb_session29/reflect_absorb_d20.csv", R + "reflect_absorb_session29/reflect_absorb_d30.csv"),
+SL = R + "stroke_limited_distill_session30"
+# each task's CSV pattern per resolution (d/10, d/20, d/30) and the policies read from them:
+# the baselines (and agents) of issue 12's tasks, seeds 1000-1009
+SOURCES = [
+    ("WaveMachine-v0", ("tuned_biesel", "biesel_sine", "zero", "ppo"),
+     (R + "ppo_wm_tuned_session28_d10/evaluation.csv", R + "ppo_wm_tuned_session28_d20/evaluation.csv",
+      R + "ppo_wm_tuned_session30_d30/evaluation.csv")),
+    ("StrokeLimitedAbsorb-v0", ("tuned_absorber", "distill_StrokeLimitedAbsorb-v0_session13"),
+     (SL + "/d10_seeds_*/stroke_limited_sph_10.csv", R + "stroke_limited_c07_d20/seeds_*/stroke_limited_sph_20.csv",
+      SL + "/d30_seeds_*/stroke_limited_sph_30.csv")),
+    ("StrokeLimitedAbsorb-v0", ("distill_s30",),
+     (SL + "_new/stroke_limited_sph_10_seeds_1000-1029.csv", SL + "_new/stroke_limited_sph_20_seeds_1000-1009.csv",
+      SL + "_new/stroke_limited_sph_30_seeds_1000-1009.csv")),
+    ("WaveAbsorb-v1", ("tuned_absorber",),
+     tuple(R + f"wave_absorb_v1_session28{sfx}/stroke_limited_sph_{k}.csv"
+           for sfx, k in (("", 10), ("_d20", 20), ("_d30", 30)))),
+    ("ReflectAbsorb-v0", ("tuned_absorber", "ppo_reflect"),
+     tuple(R + f"reflect_absorb_session29/reflect_absorb_d{k}.csv" for k in (10, 20, 30))),
 ]
+# (label, policy, d/10, d/20, d/30) rows
+DEFAULT_ROWS = [(label, policy, *patterns) for label, policies, patterns in SOURCES for policy in policies]
 RESOLUTIONS = (10, 20, 30)
 
 

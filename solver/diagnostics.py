@@ -77,14 +77,10 @@ def surface_rates(sim, x_edges, eps=1e-6):
     particle crosses a hat's kink within eps s). The end walls' fold lines are held where
     they are (exact while the walls are at rest, as at an environment's reset) and the
     particles' volumes m/rho as they are (the density's own rate is left out)."""
-    e = np.asarray(x_edges, dtype=float)
-    if e.ndim != 1 or len(e) < 2 or not np.all(np.diff(e) > 0):
-        raise ValueError("x_edges must be an increasing 1-D sequence of at least 2 values")
     if not eps > 0:
         raise ValueError(f"eps must be > 0 s, got {eps!r}")
+    centres, b = _bins(sim, x_edges)
     pt = sim.particles
-    centres = np.ascontiguousarray(0.5 * (e[1:] + e[:-1]))
-    b = bin_half_width(sim, float(np.max(np.diff(e))))
     vol = sim.mass / pt.rho
     lo, hi = wall_extent(sim, pt.x[:, -1])
     order = np.argsort(centres, kind="stable")
@@ -104,11 +100,16 @@ def surface_heights(sim, x_edges):
     """Column height (m) above the floor in each bin [x_edges[k], x_edges[k+1]): the particle
     volume under a hat centred on the bin (``bin_half_width`` of the largest bin), over the
     hat's area."""
+    return column_heights(sim, *_bins(sim, x_edges))
+
+
+def _bins(sim, x_edges):
+    """(centres, hat half-width) of the bins [x_edges[k], x_edges[k+1]), checked."""
     e = np.asarray(x_edges, dtype=float)
     if e.ndim != 1 or len(e) < 2 or not np.all(np.diff(e) > 0):
         raise ValueError("x_edges must be an increasing 1-D sequence of at least 2 values")
-    centres = 0.5 * (e[1:] + e[:-1])
-    return column_heights(sim, centres, bin_half_width(sim, float(np.max(np.diff(e)))))
+    return (np.ascontiguousarray(0.5 * (e[1:] + e[:-1])),
+            bin_half_width(sim, float(np.max(np.diff(e)))))
 
 
 def probe(sim, x, half_width=None):

@@ -258,19 +258,20 @@ class ModalSimulation:
     def wall_state(self, plane=0):
         return self.wall.current()
 
-    def surface_heights(self, x_edges):
+    def _bins(self, x_edges):
+        """The tank's ``bin_matrix`` of ``x_edges``, cached (the envs ask every step)."""
         key = tuple(np.round(np.asarray(x_edges, dtype=np.float64), 12))
         if key not in self._B:
             self._B[key] = self.tank.bin_matrix(x_edges)
-        return self.tank.depth + self.tank.bin_elevations(x_edges, self._B[key])
+        return self._B[key]
+
+    def surface_heights(self, x_edges):
+        return self.tank.depth + self.tank.bin_elevations(x_edges, self._bins(x_edges))
 
     def surface_rates(self, x_edges):
         """d/dt of ``surface_heights`` (m/s) now: the wall's displaced volume's rate and each
         mode's, averaged over the bins."""
-        key = tuple(np.round(np.asarray(x_edges, dtype=np.float64), 12))
-        if key not in self._B:
-            self._B[key] = self.tank.bin_matrix(x_edges)
-        return self.tank.volume_per_stroke * self.tank.U + self._B[key] @ self.tank.adot
+        return self.tank.volume_per_stroke * self.tank.U + self._bins(x_edges) @ self.tank.adot
 
     def probe(self, x, half_width=None):
         return self.tank.depth + float(self.tank.elevation(float(x)))
