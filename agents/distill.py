@@ -1,8 +1,8 @@
 """Distil a teacher controller into a neural policy with DAgger (Ross, Gordon & Bagnell 2011).
 
-    python -m agents.distill --env sph_gym/StrokeLimitedAbsorb-v0 --teacher mpc \\
+    python -m agents.distill --env sph_gym/StrokeLimitedAbsorb-v1 --teacher mpc \\
         [--iterations 4] [--episodes 12] [--seed 0] [--env-kwargs '{"dx": 0.03}'] \\
-        [--epochs 300] [--out runs/distill_StrokeLimitedAbsorb-v0]
+        [--epochs 300] [--out runs/distill_StrokeLimitedAbsorb-v1]
 
 The teacher (a name in ``agents.baselines.BASELINES``; ``mpc`` is ``agents.mpc
 .ModelPredictive``, which solves a QP on the linear model at every step) labels every state
@@ -81,7 +81,9 @@ def fit(model, vecnorm, X, Y, epochs, lr=1e-3, batch=256, seed=0):
 
 def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("--env", default="sph_gym/StrokeLimitedAbsorb-v0")
+    from sph_gym import LATEST
+    p.add_argument("--env", default=LATEST["StrokeLimitedAbsorb"],
+                   help="the env id (default the stroke-limited task's newest version)")
     p.add_argument("--teacher", default="mpc")
     p.add_argument("--iterations", type=int, default=4)
     p.add_argument("--episodes", type=int, default=12, help="episodes per iteration")

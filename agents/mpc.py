@@ -23,7 +23,11 @@ The state estimate ("observer", from the observation only): a steady-state Kalma
 all the model's modes -- predicted with the model from the last estimate and the wall's
 measured motion over the interval, corrected by the bins' elevations less the mean rise the
 wall's displacement makes. It starts from the still tank (a disturbance that starts flat is
-found within the first intervals). A least-squares fit of the first modes with rates from two
+found within the first intervals) or, where the first observation carries the surface's
+instantaneous rates (``reset_rate="velocity"``: StrokeLimitedAbsorb-v1, WaveAbsorb-v2), from the
+modes' rates those give: a regularised least-squares fit (the Gaussian prior of
+``reset_prior``, the rates' noise ``rate_noise``), so the first command already answers a
+mode that starts flat and rising. A least-squares fit of the first modes with rates from two
 successive fits was tried first and dropped: in SPH its rates were too noisy (docs/physics.md).
 """
 
@@ -47,6 +51,11 @@ class ModelPredictive:
     ``surface_noise`` (m, default 5e-4: the SPH surface's noise floor per bin at d/10) and
     ``process_noise`` ((m, m/s) per interval on each mode's amplitude and rate, default
     (1e-4, 2e-3): the model's error against SPH): the filter's noise levels.
+    ``rate_noise`` (m/s per bin, default 2e-3: the settled SPH tank's instantaneous surface rate
+    at d/10 is 1.6e-3 sqrt(g d) = 2.7e-3 m/s at most) and ``reset_prior`` (m, default 0.1 x
+    depth: mode n's amplitude is a priori within reset_prior / n, its rate within omega_n
+    times that): the first estimate's fit of the modes' rates to the reset rates (used where
+    the environment observes them).
     ``smoothing`` (J/m per (m/s)^2, default 10): weight of sum (U_i - U_(i-1))^2 in the plan's
     cost, whose energy is in J/m with E_0 = 1 J/m. Without it the plans are bang-bang and in
     SPH the loop chases the fluid's answer to the jerks (docs/physics.md).
@@ -57,7 +66,8 @@ class ModelPredictive:
     holds the last QP's status and seconds."""
 
     def __init__(self, env, state="observer", horizon=100, model_zeta=0.0, linear_modes=32,
-                 surface_noise=5e-4, process_noise=(1e-4, 2e-3), smoothing=10.0):
+                 surface_noise=5e-4, process_noise=(1e-4, 2e-3), smoothing=10.0,
+                 rate_noise=2e-3, reset_prior=None):
         from sph_gym.bound import linear_twin
         self.env = e = env.unwrapped
         if state not in STATE_SOURCES:
@@ -78,6 +88,13 @@ class ModelPredictive:
         if len(pn) != 2 or not all(isinstance(v, (int, float)) and v > 0 for v in pn):
             raise ValueError(f"process_noise must be (m, m/s), both > 0, got {process_noise!r}")
         self.surface_noise, self.process_noise = float(surface_noise), tuple(float(v) for v in pn)
+        if not (isinstance(rate_noise, (int, float)) and rate_noise > 0):
+            raise ValueError(f"rate_noise must be a number > 0 (m/s), got {rate_noise!r}")
+        if reset_prior is None:
+            reset_prior = 0.1 * e.depth
+        if not (isinstance(reset_prior, (int, float)) and reset_prior > 0):
+            raise ValueError(f"reset_prior must be a number > 0 (m) or None, got {reset_prior!r}")
+        self.rate_noise, self.reset_prior = float(rate_noise), float(reset_prior)
         if not (isinstance(smoothing, (int, float)) and smoothing >= 0):
             raise ValueError(f"smoothing must be a number >= 0, got {smoothing!r}")
         self.smoothing = float(smoothing)
@@ -225,6 +242,14 @@ class ModelPredictive:
         S = Cz @ P @ Cz.T + R
         self.L = np.linalg.solve(S, Cz @ P).T          # (2n, n_bins): P C' S^-1
         self.Cz = Cz
+        # the first estimate's rates from the reset rates: the posterior mean of a' under the
+        # prior a'_n ~ N(0, (omega_n reset_prior / n)^2) and rates r = C a' + N(0, rate_noise^2)
+        C = Cz[:, :n]
+        sd = tw.tank.omega * self.reset_prior / np.arange(1, n + 1)
+        S0 = (C * sd * sd) @ C.T + np.eye(tw.n_bins) * self.rate_noise ** 2
+        self.L_rate = np.linalg.solve(S0, C * sd * sd).T   # (n, n_bins)
+        self.reads_reset_rate = bool(getattr(self.env, "observe_rate", False)
+                                     and getattr(self.env, "reset_rate", "zero") == "velocity")
 
     def estimate(self, obs):
         """The model's state s = (a, a', X, U) estimated from the observation: the model's
@@ -238,6 +263,11 @@ class ModelPredictive:
         eta = np.asarray(obs[:nb], dtype=np.float64) * d
         if self._s is None:
             s = np.zeros(self.ns)                # the still tank the episode starts from
+            if self.reads_reset_rate:
+                # the instantaneous rates after the elevations (the wall is at rest at reset)
+                from solver.theory import G      # the observation's scale (sph_gym.envs.flume)
+                r = np.asarray(obs[nb:2 * nb], dtype=np.float64) * np.sqrt(G * d)
+                s[self.n:2 * self.n] = self.L_rate @ r
         else:
             s = self.At @ self._s + self.b * U
         z = slice(0, 2 * self.n)

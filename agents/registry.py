@@ -48,6 +48,26 @@ TUNED_BASELINES = {
 }
 
 
+# versions that differ from an older one in the first observation's rates only
+# (sph_gym.SAME_TASK_AS), which none of the baselines reads (the absorbers read their wall
+# gauge; measured: identical returns to the last digit on 30 seeds of the linear backend,
+# docs/results.md "Issue 12's last rows"): the same baselines and tuned settings
+from sph_gym import SAME_TASK_AS  # noqa: E402
+
+for _new, _old in SAME_TASK_AS.items():
+    ENV_BASELINES[_new] = ENV_BASELINES[_old]
+    TUNED_BASELINES[_new] = TUNED_BASELINES[_old]
+
+
+def table_entry(table, env_id):
+    """``env_id``'s entry of a per-env-id table (a hyperparameter file), or None: a version
+    that differs from an older one in its first observation only (``sph_gym.SAME_TASK_AS``)
+    uses the older one's entry unless it has its own."""
+    if env_id in table:
+        return table[env_id]
+    return table.get(SAME_TASK_AS.get(env_id))
+
+
 def tuned_settings(env, name):
     """The tuned settings of baseline ``name`` for ``env`` (made with gym.make)."""
     spec = getattr(env, "spec", None) or getattr(env.unwrapped, "spec", None)

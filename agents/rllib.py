@@ -91,10 +91,12 @@ def load_settings(algo, env_id, overrides=()):
     path = os.path.join(os.path.dirname(__file__), "hyperparams", f"rllib_{algo}.yml")
     with open(path) as f:
         table = yaml.safe_load(f)
-    if env_id not in table:
+    from agents.registry import table_entry
+    entry = table_entry(table, env_id)
+    if entry is None:
         raise ValueError(f"{path} has no entry for {env_id!r} (it has {sorted(table)})")
     s = {k: (dict(v) if isinstance(v, dict) and k in SECTIONS else v)
-         for k, v in table[env_id].items()}
+         for k, v in entry.items()}
     for item in overrides:
         key = item.split("=", 1)[0]
         if "=" in item and key in TOP_LEVEL:

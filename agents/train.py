@@ -29,9 +29,11 @@ def load_hyperparams(algo, env_id):
     path = os.path.join(os.path.dirname(__file__), "hyperparams", f"{algo}.yml")
     with open(path) as f:
         table = yaml.safe_load(f)
-    if env_id not in table:
+    from agents.registry import table_entry
+    entry = table_entry(table, env_id)
+    if entry is None:
         raise SystemExit(f"{path} has no entry for {env_id!r} (it has {sorted(table)})")
-    return dict(table[env_id])
+    return dict(entry)
 
 
 def parse(argv=None):

@@ -108,10 +108,11 @@ def load_space(path, env_id):
         raise ValueError(f"search space file {path} does not exist")
     with open(path) as f:
         table = yaml.safe_load(f) or {}
-    if env_id not in table:
+    from agents.registry import table_entry
+    if table_entry(table, env_id) is None and env_id not in table:
         raise ValueError(f"{path} has no search space for {env_id!r} (it has {sorted(table)})")
     space = {}
-    for name, spec in (table[env_id] or {}).items():
+    for name, spec in (table_entry(table, env_id) or {}).items():
         if not (isinstance(spec, dict) and len(spec) == 1):
             raise ValueError(f"{path}: {name} must be one {{distribution: [args]}}, got {spec!r}")
         (dist, args), = spec.items()

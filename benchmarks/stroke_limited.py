@@ -1,9 +1,9 @@
-"""The stroke-limited absorber (sph_gym/StrokeLimitedAbsorb-v0): tune its classic baseline,
+"""The stroke-limited absorber (sph_gym/StrokeLimitedAbsorb-v1 by default): tune its classic baseline,
 then the table of returns and normalised scores against the optimal-control bound (``table``
-also serves any WaveAbsorb-type env: ``--env sph_gym/WaveAbsorb-v1 --baseline linear_absorber``).
+also serves any WaveAbsorb-type env: ``--env sph_gym/WaveAbsorb-v2 --baseline linear_absorber``).
 
     python benchmarks/stroke_limited.py tune  [--seeds 0-19] [--gains 0.2 0.25 ...] [--env-kwargs '{"paddle": "flap"}']
-        [--env sph_gym/WaveAbsorb-v1]
+        [--env sph_gym/WaveAbsorb-v2]
     python benchmarks/stroke_limited.py speed [--threads 1]
     python benchmarks/stroke_limited.py plot  [--seed 1000] [--model runs/.../best_model.zip]
     python benchmarks/stroke_limited.py summary CSV [CSV ...] [--baseline tuned_absorber] [--first N]
@@ -38,8 +38,12 @@ import time
 
 import numpy as np
 
+from sph_gym import LATEST
+
 HERE = os.path.dirname(os.path.abspath(__file__))
-ENV_ID = "sph_gym/StrokeLimitedAbsorb-v0"
+ENV_ID = LATEST["StrokeLimitedAbsorb"]
+# what a table's .json without an "env" key was made on (those written before the key existed)
+ENV_ID_BEFORE_KEY = "sph_gym/StrokeLimitedAbsorb-v0"
 
 
 def ci(x):
@@ -136,8 +140,10 @@ def table(args):
             raise SystemExit(f"{meta_path} (the env kwargs the bounds were made with) is missing")
         with open(meta_path) as f:
             meta = json.load(f)
-        made_with = (meta.get("env", ENV_ID), meta["env_kwargs"])
-        if made_with != (TABLE["env"], ENV_KWARGS):
+        from sph_gym import SAME_TASK_AS
+        made_with = (meta.get("env", ENV_ID_BEFORE_KEY), meta["env_kwargs"])
+        task = lambda env_id: SAME_TASK_AS.get(env_id, env_id)   # noqa: E731 (bounds ignore the observation)
+        if (task(made_with[0]), made_with[1]) != (task(TABLE["env"]), ENV_KWARGS):
             raise SystemExit(f"{args.bounds_from} holds bounds for {made_with}, "
                              f"not {(TABLE['env'], ENV_KWARGS)}")
         with open(args.bounds_from) as f:

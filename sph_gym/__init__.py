@@ -19,6 +19,8 @@ ENVS = {
     "sph_gym/WaveAbsorb-v1": "sph_gym.envs.wave_absorb:WaveAbsorbEnv",
     "sph_gym/StrokeLimitedAbsorb-v0": "sph_gym.envs.wave_absorb:StrokeLimitedAbsorbEnv",
     "sph_gym/ReflectAbsorb-v0": "sph_gym.envs.wave_absorb:ReflectAbsorbEnv",
+    "sph_gym/WaveAbsorb-v2": "sph_gym.envs.wave_absorb:WaveAbsorbEnv",
+    "sph_gym/StrokeLimitedAbsorb-v1": "sph_gym.envs.wave_absorb:StrokeLimitedAbsorbEnv",
 }
 # versions of a task that differ in their defaults only: id -> kwargs
 ENV_KWARGS = {
@@ -28,7 +30,25 @@ ENV_KWARGS = {
     # Markov), and the "hump" disturbance starts as the hump (v0's modes peak at different times)
     "sph_gym/WaveAbsorb-v1": {"reward": "surface_waves", "observe_rate": True, "time_feature": True,
                               "hump_start": "raised"},
+    # the rate-observing tasks whose disturbance can start moving, with the first observation's
+    # rate measured (the surface's instantaneous rate from the particles' velocities) instead
+    # of 0: their predecessors' first observation is the same for every disturbance that
+    # starts flat (a "slosh" rising from still water), so a policy's first action is blind;
+    # nothing else differs. (ReflectAbsorb-v0 starts from the still tank every episode -- its
+    # incident wave starts at reset -- so there the measured rate is the still tank's noise:
+    # no new version.)
+    "sph_gym/WaveAbsorb-v2": {"reward": "surface_waves", "observe_rate": True, "time_feature": True,
+                              "hump_start": "raised", "reset_rate": "velocity"},
+    "sph_gym/StrokeLimitedAbsorb-v1": {"reset_rate": "velocity"},
 }
+# versions that differ from an older one in the first observation only (its rates): the same
+# dynamics, rewards, starting states, baselines and optimal-control bounds
+SAME_TASK_AS = {"sph_gym/WaveAbsorb-v2": "sph_gym/WaveAbsorb-v1",
+                "sph_gym/StrokeLimitedAbsorb-v1": "sph_gym/StrokeLimitedAbsorb-v0"}
+# each task's newest version (what the scripts of agents/ and benchmarks/ default to)
+LATEST = {"WaveMachine": "sph_gym/WaveMachine-v0", "WaveAbsorb": "sph_gym/WaveAbsorb-v2",
+          "StrokeLimitedAbsorb": "sph_gym/StrokeLimitedAbsorb-v1",
+          "ReflectAbsorb": "sph_gym/ReflectAbsorb-v0"}
 ENV_IDS = tuple(ENVS)
 
 
@@ -40,4 +60,4 @@ def _register():
 
 _register()
 
-__all__ = ["ENVS", "ENV_IDS", "ENV_KWARGS", "__version__"]
+__all__ = ["ENVS", "ENV_IDS", "ENV_KWARGS", "LATEST", "SAME_TASK_AS", "__version__"]

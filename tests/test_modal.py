@@ -352,6 +352,27 @@ def test_reset_rate_velocity_sees_a_rising_mode_at_reset():
         gym.make("sph_gym/WaveAbsorb-v0", backend="linear", reset_rate="velocity")
 
 
+@pytest.mark.parametrize("new,old", sorted(sph_gym.SAME_TASK_AS.items()))
+def test_new_versions_differ_in_the_first_rates_only(new, old):
+    """The versions with reset_rate="velocity" are their predecessors but for the first
+    observation's rates: the same rewards and, from the first step on, the same observations
+    for the same actions (linear backend, a rising mode)."""
+    rng = np.random.default_rng(0)
+    actions = rng.uniform(-1, 1, (20, 1)).astype(np.float32)
+    nb = 32
+    runs = {}
+    for env_id in (new, old):
+        env = gym.make(env_id, backend="linear")
+        obs0, _ = env.reset(seed=4, options={"mode": 1, "relative_amplitude": 0.05})
+        steps = [env.step(a)[:2] for a in actions]
+        runs[env_id] = obs0, steps
+    (o_new, s_new), (o_old, s_old) = runs[new], runs[old]
+    assert np.array_equal(np.delete(o_new, np.s_[nb:2 * nb]), np.delete(o_old, np.s_[nb:2 * nb]))
+    assert np.max(np.abs(o_new[nb:2 * nb])) > 1e-3 and not np.any(o_old[nb:2 * nb])
+    for (ob_n, r_n), (ob_o, r_o) in zip(s_new, s_old):
+        assert r_n == r_o and np.array_equal(ob_n, ob_o)
+
+
 def test_sph_surface_rates_follow_the_surface():
     """In SPH the particles' velocities give the bins' rate: at the reset of a rising mode 1
     it matches the first interval's finite difference of the heights (zero wall action), and

@@ -52,6 +52,42 @@ def test_observer_tracks_the_models_state():
     assert max(errs) < 0.03, max(errs)
 
 
+@pytest.mark.parametrize("backend,tol", [("linear", 1e-3), ("sph", 0.06)])
+def test_observer_starts_from_the_reset_rates(backend, tol):
+    """Where the first observation carries the instantaneous rates (StrokeLimitedAbsorb-v1,
+    WaveAbsorb-v2), the first estimate holds the rising mode's rate, omega_n a_n of linear
+    theory (measured: within 0.03 % on the linear backend; in SPH at d/10 -1.1 % for the
+    stroke-limited mode 1, -1.4 / -2.4 / -4.0 % for WaveAbsorb's modes 1-3), the other modes'
+    near 0, and the first command answers it; where the rates start at 0 (v0) the estimate is
+    the still tank and the command 0."""
+    cases = [("sph_gym/StrokeLimitedAbsorb-v1", 1, 0.02)]
+    if backend == "sph":
+        cases += [("sph_gym/WaveAbsorb-v2", m, 0.018) for m in (1, 2, 3)]
+    kw = {"backend": "linear"} if backend == "linear" else {"threads": 1}
+    for env_id, mode, a in cases:
+        env = gym.make(env_id, **kw)
+        pol = ModelPredictive(env)
+        obs, info = env.reset(seed=0, options={"mode": mode, "amplitude": a})
+        pol.reset(obs, info)
+        s = pol.estimate(obs)
+        n = pol.n
+        rates = s[n:2 * n]
+        want = pol._twin.tank.omega[mode - 1] * a
+        assert rates[mode - 1] == pytest.approx(want, rel=tol), (env_id, mode)
+        others = np.delete(rates, mode - 1)
+        assert np.max(np.abs(others)) < 0.05 * want, (env_id, mode)
+        if env_id.startswith("sph_gym/StrokeLimited"):
+            pol.reset(obs, info)
+            assert abs(float(pol(obs, info)[0])) > 0.05     # the wall answers at once
+    old = gym.make("sph_gym/StrokeLimitedAbsorb-v0", **kw)
+    pol = ModelPredictive(old)
+    obs, info = old.reset(seed=0, options={"mode": 1, "amplitude": 0.02})
+    pol.reset(obs, info)
+    assert np.max(np.abs(pol.estimate(obs)[:2 * pol.n])) < 1e-6
+    pol.reset(obs, info)
+    assert float(pol(obs, info)[0]) == pytest.approx(0.0, abs=1e-6)
+
+
 def test_mpc_errors():
     lin = gym.make(ENV, backend="linear")
     with pytest.raises(ValueError, match="state"):
@@ -64,6 +100,10 @@ def test_mpc_errors():
         ModelPredictive(lin, process_noise=(1e-4,))
     with pytest.raises(ValueError, match="surface_noise"):
         ModelPredictive(lin, surface_noise=0.0)
+    with pytest.raises(ValueError, match="rate_noise"):
+        ModelPredictive(lin, rate_noise=-1.0)
+    with pytest.raises(ValueError, match="reset_prior"):
+        ModelPredictive(lin, reset_prior=0.0)
     with pytest.raises(ValueError, match="WaveAbsorb"):
         ModelPredictive(gym.make("sph_gym/WaveMachine-v0"))
     sph = gym.make(ENV, threads=1)

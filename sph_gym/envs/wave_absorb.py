@@ -152,6 +152,9 @@ class WaveAbsorbEnv(FlumeEnv):
     raise ``solver.SimulationError``.
 
     ## Versions
+    * v2: v1 with ``reset_rate="velocity"``: the first observation's rates are the surface's
+      instantaneous rates (v1's are 0, so a "slosh" that starts flat and rising reads as still
+      water at reset, whatever its mode and amplitude).
     * v1: ``hump_start="raised"`` (the "hump" disturbance starts as the hump, at rest),
       ``reward="surface_waves"`` (E = the surface's potential energy about its mean level:
       the mean level's rise by the wall's displacement is not a wave; E_0 linear theory's,
@@ -646,10 +649,16 @@ class StrokeLimitedAbsorbEnv(WaveAbsorbEnv):
     ``observe_rate`` and ``time_feature`` True. ``backend="linear"`` runs the same task on the
     linear modal model (``solver.modal``; thousands of steps per second) for pre-training.
 
+    ## Versions
+    * v1: ``reset_rate="velocity"``: the first observation's rates are the surface's
+      instantaneous rates, so the rising mode is seen at reset.
+    * v0: the first observation's rates are 0 (every episode's first observation is the still
+      tank's).
+
     ## Example
         >>> import gymnasium as gym, sph_gym
         >>> from sph_gym.bound import optimal_control_bound
-        >>> env = gym.make("sph_gym/StrokeLimitedAbsorb-v0", backend="linear")
+        >>> env = gym.make("sph_gym/StrokeLimitedAbsorb-v1", backend="linear")
         >>> obs, info = env.reset(seed=0)
         >>> optimal_control_bound(env, seed=0).value      # the best return the model allows
     """
@@ -721,6 +730,8 @@ class ReflectAbsorbEnv(WaveAbsorbEnv):
     ``incident_period`` (1.0, 1.4) x sqrt(depth / 0.3) s and ``incident_height`` (0.05, 0.07) x
     depth (a number instead of a pair fixes it), ``max_stroke`` 0.005, ``episode_seconds`` 20,
     ``observe_rate`` and ``time_feature`` True. SPH only (the modal model has no far paddle).
+    Every episode starts from the settled still tank, so the first observation's rates are 0
+    with either ``reset_rate`` (with "velocity" the still tank's noise): no v1 for them.
 
     ## Example
         >>> import gymnasium as gym, sph_gym

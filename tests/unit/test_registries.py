@@ -74,3 +74,27 @@ def test_scheme_registry():
         schemes.scheme_from({"name": "dfsph"})
     with pytest.raises(ValueError, match="'speed'"):
         schemes.scheme_from({"speed": 3})
+
+
+def test_observation_only_versions_share_their_predecessors_entries():
+    """A version that differs from an older one in its first observation only
+    (sph_gym.SAME_TASK_AS) gets the older one's baselines, tuned settings and hyperparameters
+    (its own entry wins); each task's newest version is registered, and unknown ids are
+    refused by name."""
+    import gymnasium as gym
+    import sph_gym
+    from agents import registry
+    from agents.train import load_hyperparams
+    for new, old in sph_gym.SAME_TASK_AS.items():
+        assert new in gym.registry and old in gym.registry
+        assert sph_gym.ENV_KWARGS[new].get("reset_rate") == "velocity"
+        assert registry.baseline_names(new) == registry.baseline_names(old)
+        assert registry.TUNED_BASELINES[new] == registry.TUNED_BASELINES[old]
+    assert set(sph_gym.LATEST.values()) <= set(sph_gym.ENV_IDS)
+    hp = load_hyperparams("ppo", "sph_gym/StrokeLimitedAbsorb-v1")
+    assert hp == load_hyperparams("ppo", "sph_gym/StrokeLimitedAbsorb-v0")
+    assert registry.table_entry({"sph_gym/StrokeLimitedAbsorb-v1": 1,
+                                 "sph_gym/StrokeLimitedAbsorb-v0": 0},
+                                "sph_gym/StrokeLimitedAbsorb-v1") == 1
+    with pytest.raises(SystemExit, match="no entry for 'sph_gym/Nothing-v0'"):
+        load_hyperparams("ppo", "sph_gym/Nothing-v0")
