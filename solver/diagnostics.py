@@ -71,12 +71,17 @@ def column_heights(sim, centres, half_width):
 
 
 def surface_rates(sim, x_edges, eps=1e-6):
-    """d/dt of ``surface_heights`` (m/s) at the current state, from the particles' velocities:
-    the hat sums with every particle moved by +-eps seconds of its velocity, differenced
-    (the sums are piecewise linear in the positions, so this is the exact rate unless a
-    particle crosses a hat's kink within eps s). The end walls' fold lines are held where
-    they are (exact while the walls are at rest, as at an environment's reset) and the
-    particles' volumes m/rho as they are (the density's own rate is left out)."""
+    """The rate of ``surface_heights`` (m/s) at the current state, from the particles'
+    velocities: the hat sums with every particle moved by +-eps seconds of its velocity,
+    differenced. The sums are piecewise linear in the positions, so a small eps gives the
+    discrete sum's instantaneous rate -- which jumps where a particle crosses a hat's kink, and
+    where the lattice's columns sit on the kinks (bins 5 dx wide centred on columns, as at
+    d/20 in the 2.4 m tank) a bin's instantaneous rate is off by a column's whole share
+    (measured: -0.002 against the interval's 0.028 m/s). A larger eps (an environment passes
+    half its control interval) averages the crossings over the particles' drift, as a finite
+    difference over that interval does. The end walls' fold lines are held where they are
+    (exact while the walls are at rest, as at an environment's reset) and the particles'
+    volumes m/rho as they are (the density's own rate is left out)."""
     if not eps > 0:
         raise ValueError(f"eps must be > 0 s, got {eps!r}")
     centres, b = _bins(sim, x_edges)

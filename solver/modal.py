@@ -268,9 +268,13 @@ class ModalSimulation:
     def surface_heights(self, x_edges):
         return self.tank.depth + self.tank.bin_elevations(x_edges, self._bins(x_edges))
 
-    def surface_rates(self, x_edges):
+    def surface_rates(self, x_edges, eps=1e-6):
         """d/dt of ``surface_heights`` (m/s) now: the wall's displaced volume's rate and each
-        mode's, averaged over the bins."""
+        mode's, averaged over the bins. (The heights are linear in the state, so the central
+        difference with the state drifted +-eps s at its rate, what the SPH backend computes,
+        is this rate for any eps.)"""
+        if not eps > 0:
+            raise ValueError(f"eps must be > 0 s, got {eps!r}")
         return self.tank.volume_per_stroke * self.tank.U + self._bins(x_edges) @ self.tank.adot
 
     def probe(self, x, half_width=None):

@@ -384,10 +384,10 @@ class Simulation:
         """Free-surface height above the floor (m) in each x bin (width-averaged in 3-D)."""
         return diagnostics.surface_heights(self, x_edges)
 
-    def surface_rates(self, x_edges):
-        """d/dt of ``surface_heights`` (m/s) now, from the particles' velocities
-        (``diagnostics.surface_rates``)."""
-        return diagnostics.surface_rates(self, x_edges)
+    def surface_rates(self, x_edges, eps=1e-6):
+        """The rate of ``surface_heights`` (m/s) now, from the particles' velocities, the
+        positions drifted +-eps s (``diagnostics.surface_rates``)."""
+        return diagnostics.surface_rates(self, x_edges, eps)
 
     def probe(self, x, half_width=None):
         """Free-surface height above the floor (m) at position x (hat-weighted over

@@ -373,6 +373,27 @@ def test_new_versions_differ_in_the_first_rates_only(new, old):
         assert r_n == r_o and np.array_equal(ob_n, ob_o)
 
 
+@pytest.mark.parametrize("d_over_dx", [10, 20])
+def test_sph_reset_rates_follow_the_rising_mode(d_over_dx):
+    """StrokeLimitedAbsorb-v1's first observation in SPH: the bins' rates are the rising mode
+    1's, omega a cos(k x) averaged over each bin, within 10 % of its peak in every bin. (At
+    d/20 the bins, 5 dx wide, are centred on the lattice's columns, which sit on the hats'
+    kinks: the discrete sum's instantaneous rate was off by up to 70 % of the peak there
+    (-0.002 against 0.028 m/s in a bin); drifting the particles over +-dt/2 averages that
+    out: measured within 4 % at d/20 and d/10.)"""
+    env = gym.make("sph_gym/StrokeLimitedAbsorb-v1", dx=0.3 / d_over_dx, threads=1)
+    e = env.unwrapped
+    nb = e.n_bins
+    a = 0.02
+    obs, _ = env.reset(seed=0, options={"mode": 1, "amplitude": a})
+    rate = obs[nb:2 * nb].astype(float) * math.sqrt(9.81 * 0.3)
+    k = math.pi / e.length
+    w = math.sqrt(9.81 * k * math.tanh(k * 0.3))
+    edges = e.x_edges
+    want = w * a * (np.sin(k * edges[1:]) - np.sin(k * edges[:-1])) / (k * np.diff(edges))
+    assert np.max(np.abs(rate - want)) < 0.1 * w * a, np.round(rate - want, 4)
+
+
 def test_sph_surface_rates_follow_the_surface():
     """In SPH the particles' velocities give the bins' rate: at the reset of a rising mode 1
     it matches the first interval's finite difference of the heights (zero wall action), and

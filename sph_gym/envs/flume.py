@@ -272,7 +272,10 @@ class FlumeEnv(gym.Env):
             if self._eta_prev is not None:
                 rate = (eta_m - self._eta_prev) / self.dt
             elif self.reset_rate == "velocity":
-                rate = self.sim.surface_rates(self.x_edges)
+                # the particles drifted +-dt/2 at their velocities: the rate over an interval
+                # centred on now, as the later observations' differences measure it (an
+                # instantaneous rate jumps where a lattice column sits on a bin's hat kink)
+                rate = self.sim.surface_rates(self.x_edges, eps=0.5 * self.dt)
             else:
                 rate = np.zeros_like(eta_m)
             parts.append(rate / math.sqrt(G * self.depth))
