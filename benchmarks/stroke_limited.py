@@ -7,6 +7,7 @@ also serves any WaveAbsorb-type env: ``--env sph_gym/WaveAbsorb-v2 --baseline li
     python benchmarks/stroke_limited.py speed [--threads 1]
     python benchmarks/stroke_limited.py plot  [--seed 1000] [--model runs/.../best_model.zip]
     python benchmarks/stroke_limited.py summary CSV [CSV ...] [--baseline tuned_absorber] [--first N]
+        [--join [--write JOINED.csv]]
     python benchmarks/stroke_limited.py table [--episodes 30] [--seed 1000] [--backend linear sph]
         [--d-over-dx 10] [--model runs/.../best_model.zip ...] [--out benchmarks/results]
         [--policies NAME ...] [--bounds-from benchmarks/results/stroke_limited_linear.csv]
@@ -27,7 +28,8 @@ beside s of the means with a paired bootstrap interval (``pooled_s``: per-seed s
 ill-conditioned where a seed's bound is close to its baseline) and the seeds above the baseline.
 Writes stroke_limited_<backend>_<d>.csv and appends to stroke_limited.md.
 ``summary``: from table CSVs, each policy's paired gain over the baseline with its 95 %
-interval, the seeds above it and s of the means.
+interval, the seeds above it and s of the means (``--join``: the CSVs are parts of one run on
+other seeds, summarised as one table and, with ``--write``, saved as one CSV).
 """
 import argparse
 import csv
@@ -296,9 +298,32 @@ def summary(args):
     """Paired figures from table CSVs (one or more; the baseline column in each): per policy
     the gain over the baseline (paired mean ± 95 %, and as a fraction of the baseline's mean
     return), the seeds above it, and s of the means against the CSV's bound column."""
+    tables = []
     for path in args.csv:
         with open(path) as f:
-            rows = list(csv.DictReader(f))[:args.first]
+            tables.append((path, list(csv.DictReader(f))))
+    if args.join:
+        # halves of one run (the same policies, other seeds) as one table, sorted by seed
+        cols0 = list(tables[0][1][0])
+        joined, seen = [], set()
+        for path, rows in tables:
+            if list(rows[0]) != cols0:
+                raise SystemExit(f"--join: {path} has columns {list(rows[0])}, not {cols0}")
+            for r in rows:
+                if r["seed"] in seen:
+                    raise SystemExit(f"--join: seed {r['seed']} is in more than one CSV")
+                seen.add(r["seed"])
+                joined.append(r)
+        joined.sort(key=lambda r: int(r["seed"]))
+        name = args.write or f"{len(tables)} CSVs joined"
+        if args.write:
+            with open(args.write, "w", newline="") as f:
+                wr = csv.DictWriter(f, fieldnames=cols0)
+                wr.writeheader()
+                wr.writerows(joined)
+        tables = [(name, joined)]
+    for path, rows in tables:
+        rows = rows[:args.first]
         cols = [k for k in rows[0] if k not in ("seed", "bound")]
         if args.baseline not in cols:
             raise SystemExit(f"{path} has no column {args.baseline!r} (it has {cols})")
@@ -355,6 +380,9 @@ def main(argv=None):
     sm.add_argument("csv", nargs="+")
     sm.add_argument("--baseline", default="tuned_absorber")
     sm.add_argument("--first", type=int, default=None, help="only each CSV's first N seeds")
+    sm.add_argument("--join", action="store_true",
+                    help="the CSVs are parts of one run (other seeds): one table, by seed")
+    sm.add_argument("--write", default=None, help="with --join: write the joined CSV here")
     args = p.parse_args(argv)
     {"tune": tune, "speed": speed, "table": table, "plot": plot, "summary": summary}[args.cmd](args)
 
