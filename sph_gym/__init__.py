@@ -31,7 +31,7 @@ ENV_KWARGS = {
     "sph_gym/WaveAbsorb-v1": {"reward": "surface_waves", "observe_rate": True, "time_feature": True,
                               "hump_start": "raised"},
     # the rate-observing tasks whose disturbance can start moving, with the first observation's
-    # rate measured (the surface's instantaneous rate from the particles' velocities) instead
+    # rate measured (the surface's rate from the particles' velocities) instead
     # of 0: their predecessors' first observation is the same for every disturbance that
     # starts flat (a "slosh" rising from still water), so a policy's first action is blind;
     # nothing else differs. (ReflectAbsorb-v0 starts from the still tank every episode -- its

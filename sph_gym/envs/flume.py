@@ -30,8 +30,8 @@ WALL_GAUGE_DX = 2         # the absorbers' gauge: this many dx in front of the p
 # (solver.modal: potential flow, thousands of env steps per second, for cheap pre-training)
 BACKENDS = ("sph", "linear")
 # the first observation's surface rate (there is no interval before it): "zero", or
-# "velocity", the instantaneous d eta/dt from the particles' velocities (the modes' on the
-# linear backend) -- a disturbance that starts flat and rising is then seen at reset
+# "velocity", d eta/dt from the particles' velocities, each drifted +-dt/2 (the modes' exact
+# rate on the linear backend) -- a disturbance that starts flat and rising is then seen at reset
 RESET_RATES = ("zero", "velocity")
 
 
@@ -268,7 +268,7 @@ class FlumeEnv(gym.Env):
         if self.observe_rate:
             # the surface's rate over the last interval: with the elevations it gives the
             # modes' phases, which one height field alone does not; at reset zero, or the
-            # instantaneous rate (reset_rate="velocity")
+            # particles' velocities' (reset_rate="velocity")
             if self._eta_prev is not None:
                 rate = (eta_m - self._eta_prev) / self.dt
             elif self.reset_rate == "velocity":

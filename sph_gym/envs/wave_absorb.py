@@ -153,7 +153,7 @@ class WaveAbsorbEnv(FlumeEnv):
 
     ## Versions
     * v2: v1 with ``reset_rate="velocity"``: the first observation's rates are the surface's
-      instantaneous rates (v1's are 0, so a "slosh" that starts flat and rising reads as still
+      rates from the particles' velocities (v1's are 0, so a "slosh" that starts flat and rising reads as still
       water at reset, whatever its mode and amplitude).
     * v1: ``hump_start="raised"`` (the "hump" disturbance starts as the hump, at rest),
       ``reward="surface_waves"`` (E = the surface's potential energy about its mean level:
@@ -175,7 +175,7 @@ class WaveAbsorbEnv(FlumeEnv):
     Rewards), ``observe_rate`` and
     ``time_feature`` (see Versions), ``reset_rate`` ("zero", the default, or "velocity": the
     first observation's rates, for which there is no interval yet, are the surface's
-    instantaneous rate from the particles' velocities (the modes' on the linear backend), so a
+    rate from the particles' velocities, drifted over +-dt/2 (the modes' on the linear backend), so a
     mode that starts flat and rising is seen at reset; with "zero" every "slosh" start gives
     the same first observation; needs ``observe_rate``), ``hump_start`` ("rising" or "raised"; how the "hump"
     disturbance starts, see Starting State), ``backend`` ("sph" or "linear": the modal model of
@@ -620,7 +620,7 @@ class StrokeLimitedAbsorbEnv(WaveAbsorbEnv):
     | index | observation | range |
     |---|---|---|
     | 0 ... n_bins-1 | surface elevation eta/d per bin | [-1, 3] |
-    | n_bins ... 2 n_bins-1 | surface rate (d eta/dt) / sqrt(g d) over the last interval (at reset 0, or the instantaneous rate with ``reset_rate="velocity"``) | [-3, 3] |
+    | n_bins ... 2 n_bins-1 | surface rate (d eta/dt) / sqrt(g d) over the last interval (at reset 0, or from the particles' velocities with ``reset_rate="velocity"``) | [-3, 3] |
     | 2 n_bins | wall position / max_stroke | [-1, 1] |
     | 2 n_bins + 1 | wall velocity / max_speed | [-1, 1] |
     | 2 n_bins + 2 | time / episode_seconds | [0, 1] |
@@ -651,7 +651,7 @@ class StrokeLimitedAbsorbEnv(WaveAbsorbEnv):
 
     ## Versions
     * v1: ``reset_rate="velocity"``: the first observation's rates are the surface's
-      instantaneous rates, so the rising mode is seen at reset.
+      rates from the particles' velocities, so the rising mode is seen at reset.
     * v0: the first observation's rates are 0 (every episode's first observation is the still
       tank's).
 
