@@ -37,3 +37,8 @@ w --backend sph --d-over-dx 30 --episodes 15 --seed 1015 --out $W/d30_seeds_1015
 
 # WaveMachine-v0's noise share (benchmarks/results/wave_machine_noise.md)
 python benchmarks/wave_machine_noise.py
+
+# the parts joined and summarised (the joined CSVs beside this file)
+python benchmarks/stroke_limited.py summary $R/d10/stroke_limited_sph_10.csv
+python benchmarks/stroke_limited.py summary --join $R/d20_seeds_1000/stroke_limited_sph_20.csv $R/d20_seeds_1015/stroke_limited_sph_20.csv --write $R/stroke_limited_sph_20_seeds_1000-1029.csv
+python benchmarks/stroke_limited.py summary --join $R/d30_seeds_1000/stroke_limited_sph_30.csv $R/d30_seeds_1010/stroke_limited_sph_30.csv $R/d30_seeds_1020/stroke_limited_sph_30.csv --write $R/stroke_limited_sph_30_seeds_1000-1029.csv
