@@ -51,8 +51,8 @@ class ModelPredictive:
     ``surface_noise`` (m, default 5e-4: the SPH surface's noise floor per bin at d/10) and
     ``process_noise`` ((m, m/s) per interval on each mode's amplitude and rate, default
     (1e-4, 2e-3): the model's error against SPH): the filter's noise levels.
-    ``rate_noise`` (m/s per bin, default 2e-3: the settled SPH tank's instantaneous surface rate
-    at d/10 is 1.6e-3 sqrt(g d) = 2.7e-3 m/s at most) and ``reset_prior`` (m, default 0.1 x
+    ``rate_noise`` (m/s per bin, default 2e-3: about the settled SPH tank's surface rate at
+    d/10, 1.6e-3 sqrt(g d) = 2.7e-3 m/s at most) and ``reset_prior`` (m, default 0.1 x
     depth: mode n's amplitude is a priori within reset_prior / n, its rate within omega_n
     times that): the first estimate's fit of the modes' rates to the reset rates (used where
     the environment observes them).

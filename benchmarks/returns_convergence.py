@@ -3,7 +3,9 @@ result CSVs of earlier runs (no simulation), on the seeds every resolution share
 
     python benchmarks/returns_convergence.py [--seeds 1000 1009] [--row LABEL POLICY GLOB10 GLOB20 GLOB30 ...]
 
-Without ``--row`` it prints the rows of docs/results.md's "Issue 12's last rows" (session 30).
+Without ``--row`` it prints the rows of docs/results.md's "Issue 12's last rows" (session 30)
+and of "New versions that see the first rate" (session 31: StrokeLimitedAbsorb-v1 and
+WaveAbsorb-v2).
 Each GLOB is a file pattern (halves of a run in several files are joined by seed; "-" for a
 resolution not run). Three CSV layouts are read: ``agents.evaluate``'s (policy, seed,
 return), ``benchmarks/stroke_limited.py``'s (seed, one column per policy) and
@@ -23,6 +25,7 @@ import numpy as np
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 R = "benchmarks/results/"
 SL = R + "stroke_limited_distill_session30"
+SL31, WA31 = R + "stroke_limited_distill_session31", R + "wave_absorb_v2_session31"
 # each task's CSV pattern per resolution (d/10, d/20, d/30) and the policies read from them:
 # the baselines (and agents) of issue 12's tasks, seeds 1000-1009
 SOURCES = [
@@ -38,6 +41,12 @@ SOURCES = [
     ("WaveAbsorb-v1", ("tuned_absorber",),
      tuple(R + f"wave_absorb_v1_session28{sfx}/stroke_limited_sph_{k}.csv"
            for sfx, k in (("", 10), ("_d20", 20), ("_d30", 30)))),
+    ("StrokeLimitedAbsorb-v1", ("mpc", "distill_s31"),
+     (SL31 + "/d10/stroke_limited_sph_10.csv", SL31 + "/stroke_limited_sph_20_seeds_1000-1029.csv",
+      SL31 + "/stroke_limited_sph_30_seeds_1000-1029.csv")),
+    ("WaveAbsorb-v2", ("mpc", "distill_wa_s31"),
+     (WA31 + "/d10/stroke_limited_sph_10.csv", WA31 + "/d20_seeds_*/stroke_limited_sph_20.csv",
+      WA31 + "/d30_seeds_*/stroke_limited_sph_30.csv")),
     ("ReflectAbsorb-v0", ("tuned_absorber", "ppo_reflect"),
      tuple(R + f"reflect_absorb_session29/reflect_absorb_d{k}.csv" for k in (10, 20, 30))),
 ]

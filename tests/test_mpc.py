@@ -54,7 +54,7 @@ def test_observer_tracks_the_models_state():
 
 @pytest.mark.parametrize("backend,tol", [("linear", 1e-3), ("sph", 0.06)])
 def test_observer_starts_from_the_reset_rates(backend, tol):
-    """Where the first observation carries the instantaneous rates (StrokeLimitedAbsorb-v1,
+    """Where the first observation carries the surface's rates (StrokeLimitedAbsorb-v1,
     WaveAbsorb-v2), the first estimate holds the rising mode's rate, omega_n a_n of linear
     theory (measured: within 0.03 % on the linear backend; in SPH at d/10 -1.1 % for the
     stroke-limited mode 1, -1.4 / -2.4 / -4.0 % for WaveAbsorb's modes 1-3), the other modes'

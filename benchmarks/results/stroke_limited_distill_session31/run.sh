@@ -42,3 +42,6 @@ python benchmarks/wave_machine_noise.py
 python benchmarks/stroke_limited.py summary $R/d10/stroke_limited_sph_10.csv
 python benchmarks/stroke_limited.py summary --join $R/d20_seeds_1000/stroke_limited_sph_20.csv $R/d20_seeds_1015/stroke_limited_sph_20.csv --write $R/stroke_limited_sph_20_seeds_1000-1029.csv
 python benchmarks/stroke_limited.py summary --join $R/d30_seeds_1000/stroke_limited_sph_30.csv $R/d30_seeds_1010/stroke_limited_sph_30.csv $R/d30_seeds_1020/stroke_limited_sph_30.csv --write $R/stroke_limited_sph_30_seeds_1000-1029.csv
+python benchmarks/stroke_limited.py summary $W/d10/stroke_limited_linear.csv $W/d10/stroke_limited_sph_10.csv
+python benchmarks/stroke_limited.py summary --join $W/d20_seeds_1000/stroke_limited_sph_20.csv $W/d20_seeds_1015/stroke_limited_sph_20.csv --write $W/stroke_limited_sph_20_seeds_1000-1029.csv
+python benchmarks/stroke_limited.py summary --join $W/d30_seeds_1000/stroke_limited_sph_30.csv $W/d30_seeds_1015/stroke_limited_sph_30.csv --write $W/stroke_limited_sph_30_seeds_1000-1029.csv
