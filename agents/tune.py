@@ -109,10 +109,11 @@ def load_space(path, env_id):
     with open(path) as f:
         table = yaml.safe_load(f) or {}
     from agents.registry import table_entry
-    if table_entry(table, env_id) is None and env_id not in table:
+    entry = table_entry(table, env_id)
+    if entry is None and env_id not in table:
         raise ValueError(f"{path} has no search space for {env_id!r} (it has {sorted(table)})")
     space = {}
-    for name, spec in (table_entry(table, env_id) or {}).items():
+    for name, spec in (entry or {}).items():
         if not (isinstance(spec, dict) and len(spec) == 1):
             raise ValueError(f"{path}: {name} must be one {{distribution: [args]}}, got {spec!r}")
         (dist, args), = spec.items()
