@@ -29,7 +29,7 @@ import math
 import numpy as np
 from numba import njit
 
-from .walls import N0, P0
+from .walls import HINGE, N0, OMEGA, P0, V0
 
 
 def _hat(u, b):
@@ -79,18 +79,22 @@ def surface_rates(sim, x_edges, eps=1e-6):
     d/20 in the 2.4 m tank) a bin's instantaneous rate is off by a column's whole share
     (measured: -0.002 against the interval's 0.028 m/s). A larger eps (an environment passes
     half its control interval) averages the crossings over the particles' drift, as a finite
-    difference over that interval does. The end walls' fold lines are held where they are
-    (exact while the walls are at rest, as at an environment's reset) and the particles'
-    volumes m/rho as they are (the density's own rate is left out)."""
+    difference over that interval does. The end walls' fold lines drift with the walls (each
+    face's x at a particle's height moved by +-eps of its rate, ``wall_extent_rate``; exact
+    to first order in eps, so a piston moving at constant speed is followed exactly) and the
+    particles' volumes m/rho are held as they are (the density's own rate is left out)."""
     if not eps > 0:
         raise ValueError(f"eps must be > 0 s, got {eps!r}")
     centres, b = _bins(sim, x_edges)
     pt = sim.particles
     vol = sim.mass / pt.rho
-    lo, hi = wall_extent(sim, pt.x[:, -1])
+    z = pt.x[:, -1]
+    lo, hi = wall_extent(sim, z)
+    ulo, uhi = wall_extent_rate(sim, z)
     order = np.argsort(centres, kind="stable")
-    sums = [_hat_sums(np.ascontiguousarray(pt.x[:, 0] + sign * eps * pt.v[:, 0]), lo, hi, vol,
-                      centres, order, float(b)) for sign in (1.0, -1.0)]
+    sums = [_hat_sums(np.ascontiguousarray(pt.x[:, 0] + sign * eps * pt.v[:, 0]),
+                      lo + sign * eps * ulo, hi + sign * eps * uhi, vol, centres, order, float(b))
+            for sign in (1.0, -1.0)]
     return (sums[0] - sums[1]) / (2.0 * eps) / sim.scene.width
 
 
@@ -133,6 +137,17 @@ def wall_extent(sim, z=None):
     """(x_lo, x_hi): where the end walls (planes facing +x / -x) cut the height z (default the
     still-water depth, else mid-tank), at the current time. ``z`` may be an array (then so
     are x_lo and x_hi: an inclined wall's face at each height)."""
+    return _wall_cuts(sim, z)[0]
+
+
+def wall_extent_rate(sim, z=None):
+    """(dx_lo/dt, dx_hi/dt) (m/s): the rates of ``wall_extent`` at height z, from each wall's
+    velocity at its face there (the face's x at fixed height moves at v.n / n_x, rotation
+    included: exact to first order in time)."""
+    return _wall_cuts(sim, z)[1]
+
+
+def _wall_cuts(sim, z):
     sc = sim.scene
     dim = sim.dim
     if z is None:
@@ -140,6 +155,7 @@ def wall_extent(sim, z=None):
     scalar = np.ndim(z) == 0
     z = np.asarray(z, dtype=float)
     lo, hi = np.full(z.shape, sc.tank_lo[0]), np.full(z.shape, sc.tank_hi[0])
+    ulo, uhi = np.zeros(z.shape), np.zeros(z.shape)
     table = sim.walls.planes
     for k in range(table.shape[0]):
         P = table[k, P0:P0 + dim]
@@ -147,11 +163,20 @@ def wall_extent(sim, z=None):
         if abs(n[0]) < 0.5:
             continue
         xw = P[0] - (z - P[dim - 1]) * n[dim - 1] / n[0]
+        # the face's velocity at (xw, z): V + omega e_y x (r - hinge), its normal part over n_x
+        om = table[k, OMEGA]
+        vx = table[k, V0] + om * (z - table[k, HINGE + dim - 1])
+        vz = table[k, V0 + dim - 1] - om * (xw - table[k, HINGE])
+        uw = (vx * n[0] + vz * n[dim - 1]) / n[0]
         if n[0] > 0:
-            lo = np.maximum(lo, xw)
+            take = xw > lo
+            lo, ulo = np.where(take, xw, lo), np.where(take, uw, ulo)
         else:
-            hi = np.minimum(hi, xw)
-    return (float(lo), float(hi)) if scalar else (lo, hi)
+            take = xw < hi
+            hi, uhi = np.where(take, xw, hi), np.where(take, uw, uhi)
+    if scalar:
+        return (float(lo), float(hi)), (float(ulo), float(uhi))
+    return (lo, hi), (ulo, uhi)
 
 
 def energy(sim):

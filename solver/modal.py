@@ -180,6 +180,56 @@ class LinearTank:
         return float(np.sum(self.mode_energy()))
 
 
+class SurfaceWaveEnergy:
+    """The wave energy above the still tank (J per m of span) read from a surface measured in
+    ``n_bins`` equal bins: each bin's elevation eta_j and rate eta_j' (m, m/s), and the wall's
+    velocity U (m/s at the still-water level), the same linear theory as ``LinearTank``'s
+    ``mode_energy`` (docs/physics.md, "The wave energy from the surface").
+
+    The bins' cosine transform (DCT-II at their centres) gives each mode's measured amplitude
+    and rate, A_n = (2 / N) sum_j eta_j cos(k_n x_j) and A_n' from eta_j' alike, n = 1..N-1;
+    then
+
+        E = rho g L w / 4 sum_n (A_n^2 + (A_n' - t_n c_n U)^2 / w_n^2),
+
+    w_n and c_n those of ``LinearTank``, t_n the bins' transfer of mode n (``transfer``: the
+    measured amplitude of cos(k_n x) over its true one; the SPH hat of half-width b reads a
+    mode at sinc^2(k_n b / 2), a bin mean of width w at sinc(k_n w / 2)), so the wall's own flow
+    is taken out as the bins see it. Its potential part equals the bins' potential energy about
+    their mean (the transform is orthogonal), so the kinetic part is what this adds; the mean
+    level (the volume the wall has pushed in) is not a wave. The total is the wave energy of
+    the modes the bins resolve, each as the bins read it."""
+
+    def __init__(self, length, depth, paddle, n_bins, transfer, g=G, rho=1000.0, width=1.0):
+        check_range("length", length, 0, lo_open=True)
+        check_range("depth", depth, 0, lo_open=True)
+        check_int("n_bins", n_bins, 2, 4096)
+        check_range("width", width, 0, lo_open=True)
+        n = np.arange(1, n_bins)
+        j = np.arange(n_bins)
+        self.n_bins = int(n_bins)
+        self.k = n * math.pi / length
+        self.omega = np.sqrt(g * self.k * np.tanh(self.k * depth))
+        ic, _ = shape_integrals(paddle, self.k, depth)
+        t = np.broadcast_to(np.asarray(transfer, dtype=np.float64), self.k.shape)
+        if not (np.all(np.isfinite(t)) and np.all(np.abs(t) <= 1.0 + 1e-12)):
+            raise ValueError(f"transfer must be finite and within [-1, 1], got {transfer!r}")
+        self.wall_rate = t * 2.0 / length * ic          # t_n c_n
+        self.dct = 2.0 / n_bins * np.cos(np.outer(n, j + 0.5) * math.pi / n_bins)
+        self.scale = 0.25 * rho * g * length * width
+
+    def modes(self, eta, rate, U):
+        """(A_n, (A_n' - t_n c_n U) / w_n): each resolved mode's two energy coordinates (m)."""
+        a = self.dct @ np.asarray(eta, dtype=np.float64)
+        v = (self.dct @ np.asarray(rate, dtype=np.float64) - self.wall_rate * float(U)) / self.omega
+        return a, v
+
+    def __call__(self, eta, rate, U):
+        """(potential, kinetic) wave energy (J per m of span, times ``width``)."""
+        a, v = self.modes(eta, rate, U)
+        return self.scale * float(a @ a), self.scale * float(v @ v)
+
+
 class ModalSimulation:
     """A ``LinearTank`` behind the part of ``solver.Simulation``'s interface that the flume
     environments use (time, ``advance``, ``command_wall``, ``wall_state``, ``surface_heights``,

@@ -68,6 +68,17 @@ def reward_operator(env):
         C[n:, 2 * n + 1] = -tank.c / tank.omega
         w = 0.25 * ph.rho0 * ph.g * e.length * e.scene.width / e.e0
         return math.sqrt(w) * C
+    if e.reward_kind == "wave_energy":
+        # the env's estimate from its bins (solver.modal.SurfaceWaveEnergy): the bins' cosine
+        # transform of the elevations (B a + X vol / L) and of their rates (B a' + U vol / L;
+        # the transform drops the mean), the wall's flow as the bins see it taken out
+        we = e._wave_energy
+        DB = we.dct @ tank.bin_matrix(e.x_edges)
+        C = np.zeros((2 * len(we.k), ns))
+        C[:len(we.k), :n] = DB
+        C[len(we.k):, n:2 * n] = DB / we.omega[:, None]
+        C[len(we.k):, 2 * n + 1] = -we.wall_rate / we.omega
+        return math.sqrt(we.scale / e.e0) * C
     if e.reward_kind == "surface_waves":
         B[:, 2 * n] = 0.0
     w = 0.5 * ph.rho0 * ph.g * e.scene.width * (e.length / e.n_bins) / e.e0

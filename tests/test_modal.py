@@ -270,7 +270,7 @@ def test_bound_matches_a_dense_formulation():
     assert rate == pytest.approx(e.max_accel, rel=1e-6)      # a limit binds
 
 
-@pytest.mark.parametrize("reward", ["surface", "surface_waves", "modal_energy"])
+@pytest.mark.parametrize("reward", ["surface", "surface_waves", "modal_energy", "wave_energy"])
 def test_bound_of_each_reward_replays_and_beats_the_absorber(reward):
     env = _short(reward=reward)
     b = optimal_control_bound(env, seed=2)
@@ -412,3 +412,78 @@ def test_sph_surface_rates_follow_the_surface():
     e.sim.restore(e._settled)
     still = e.sim.surface_rates(e.x_edges) / math.sqrt(9.81 * 0.3)
     assert np.max(np.abs(still)) < 0.1 * np.max(np.abs(r0))
+
+
+def test_wave_energy_reads_the_models_exact_energy():
+    """On the linear backend the bins' estimate (reward="wave_energy") is the model's exact
+    wave energy, kinetic part and wall's flow included, within 2.5 % of E_0 at every step of a
+    wall driven by random commands up to half its speed (measured 1.6 %: the bins' transfer
+    of the higher modes it excites), while the potential energy alone is off by more than
+    half of E_0."""
+    env = gym.make("sph_gym/WaveAbsorb-v2", backend="linear", reward="wave_energy")
+    e = env.unwrapped
+    rng = np.random.default_rng(3)
+    env.reset(seed=4)
+    worst = worst_pe = 0.0
+    for _ in range(60):
+        _, r, _, _, info = env.step(rng.uniform(-0.5, 0.5, 1).astype(np.float32))
+        exact = e.tank.wave_energy() * e.scene.width
+        assert exact < 4 * e.e0                   # below the clip: r is the estimate
+        worst = max(worst, abs(-r * e.e0 - exact) / e.e0)
+        pe = e._surface_energy(remove_mean=True)      # the potential part: the bins' about their mean
+        worst_pe = max(worst_pe, abs(pe - exact) / e.e0)
+        assert info["kinetic_energy"] + pe == pytest.approx(-r * e.e0)
+    assert worst < 0.025 and worst_pe > 0.5, (worst, worst_pe)
+
+
+@pytest.mark.parametrize("env_id", ["sph_gym/WaveAbsorb-v2", "sph_gym/StrokeLimitedAbsorb-v1"])
+def test_sph_wave_energy_holds_still_with_the_wall_parked(env_id):
+    """In SPH, with the wall parked, a sloshing mode's wave energy read from the bins changes
+    smoothly (the numerical damping) where its potential energy swings from 0 to E_0: over
+    0.5-3 s its step-to-step scatter about a quadratic trend is under 5 % of E_0 (measured
+    2.4 % / 3.1 % at d/10), and it starts within 10 % of linear theory's E_0 (the particles'
+    kinetic energy is 2-9 % below it)."""
+    env = gym.make(env_id, reward="wave_energy", threads=1)
+    e = env.unwrapped
+    env.reset(seed=1000)
+    E, P = [], []
+    for _ in range(60):
+        _, r, _, _, info = env.step(np.zeros(1, np.float32))
+        E.append(-r)
+        P.append(info["surface_energy"] / e.e0)
+    E, P = np.array(E[10:]), np.array(P[10:])
+    t = np.arange(len(E))
+    scatter = np.std(E - np.polyval(np.polyfit(t, E, 2), t))
+    assert scatter < 0.05 and np.ptp(P) > 0.6, (scatter, np.ptp(P))
+    assert 0.85 < E[0] < 1.02, E[0]
+
+
+def test_sph_surface_rates_follow_a_moving_wall():
+    """With the piston moving at full speed the particles' rates (their drift with the walls'
+    fold lines drifting too) match the heights' finite difference over two milliseconds within
+    15 % of the largest rate (measured 7 %); fold lines held still read the first bin's rate
+    as -2.6 m/s against +0.31 m/s."""
+    env = gym.make("sph_gym/WaveAbsorb-v2", threads=1)
+    e = env.unwrapped
+    env.reset(seed=1003)
+    for _ in range(2):
+        env.step(np.ones(1, np.float32))
+    U = e.wall()[1]
+    assert U == pytest.approx(e.max_speed)
+    sim, d = e.sim, 0.002
+    snap = sim.snapshot()
+    h0 = e.heights()
+    rate = sim.surface_rates(e.x_edges, eps=d)
+    sim.command_wall(U / e._lever, 1e-6)         # hold the speed
+    sim.advance(d)
+    h1 = e.heights()
+    sim.advance(d)
+    h2 = e.heights()
+    sim.restore(snap)
+    fd = (4 * h1 - h2 - 3 * h0) / (2 * d)       # second-order one-sided difference
+    assert np.max(np.abs(rate - fd)) < 0.15 * np.max(np.abs(fd)), (rate[:4], fd[:4])
+
+
+def test_wave_energy_refuses_a_far_paddle():
+    with pytest.raises(ValueError, match="wave_energy.*disturbance='paddle'"):
+        gym.make("sph_gym/WaveAbsorb-v2", reward="wave_energy", disturbance="paddle")

@@ -15,20 +15,25 @@ DISTURBANCES = ("slosh", "hump", "paddle")
 INCIDENT_MOTIONS = ("sine", "second_order", "jonswap", "pierson_moskowitz")
 # "surface": the surface's potential energy (WaveAbsorb-v0); "surface_waves": the same about
 # the surface's mean level (the wall's displacement raises the mean level: not a wave), over
-# linear theory's E_0. A kinetic part was tried and dropped: measured from SPH (the particles'
-# kinetic energy, or the bins' rates fitted with modes) it counts the weakly compressible
-# fluid's acoustic breathing after the wall's jerks (mode 1's estimate swung 0.03-2.6 E_0 with
-# the wall parked) and the flow the wall drives, which the linear backend does not have
+# linear theory's E_0
 # "modal_energy" (backend="linear" only): the model's exact wave energy, kinetic included
-# (``LinearTank.wave_energy``): a smoother training signal than the potential energy, which a
-# standing wave trades back and forth; not measurable in SPH, so score with "surface_waves"
+# (``LinearTank.wave_energy``)
+# "wave_energy": the wave energy, kinetic included, from the surface the bins measure
+# (``solver.modal.SurfaceWaveEnergy``: each resolved mode's amplitude and rate, the wall's own
+# flow taken out; the rates from the particles' velocities drifted over +-half a control
+# interval), on both backends. Two earlier kinetic measures were dropped: the particles'
+# kinetic energy counts the flow the wall drives and the weakly compressible fluid's breathing
+# after the wall's jerks (the model's best command sequence scored -100 in SPH with it against
+# -29.6 with the surface energy), and a mode-1 fit to the bins' rates swung 0.03-2.6 E_0 with
+# the wall parked; the transform over all resolved modes, each weighted by 1 / w_n^2, reads
+# the parked tank's energy within a few per cent (docs/results.md, "The wave energy reward")
 # "reflected" (disturbance="paddle", regular incident waves): the waves the agent's wall sends
 # back, separated from the incident ones at a three-gauge array mid-tank (Mansard & Funke 1980,
 # at the incident period and its first REFLECTION_HARMONICS multiples, over the last incident
 # period: ``solver.diagnostics.regular_wave_separation``), sum_n |A_R,n|^2 over the incident
 # wave's nominal a_i^2 -- Kr^2 when the wall reflects at the incident period only (the
 # harmonics count so that a wall making waves at 2w or 3w is not rewarded for it)
-REWARDS = ("surface", "surface_waves", "modal_energy", "reflected")
+REWARDS = ("surface", "surface_waves", "modal_energy", "wave_energy", "reflected")
 # the separation's gauges: x_1 = length / 2 - L / 8, then x_1 + L / 10 and x_1 + L / 4
 # (L the incident wavelength; the spacings of solver.validation.awas_reflection)
 REFLECTION_GAUGE_SPACINGS = (0.0, 0.1, 0.25)
@@ -101,6 +106,16 @@ class WaveAbsorbEnv(FlumeEnv):
     trades E_s against kinetic energy, so undisturbed sloshing averages about -1/2 per step and
     a calm tank 0. Clipped to [-4, 0].
 
+    ``reward="wave_energy"`` (v3): E = the wave energy above the still tank, kinetic part
+    included, from the surface the bins measure (``solver.modal.SurfaceWaveEnergy``): each
+    mode the bins resolve, n = 1..n_bins-1, from the bins' cosine transform of the elevations
+    and of their rates (SPH: the particles' velocities drifted +-dt/2), rho g L / 4 (A_n^2 +
+    (A_n' - t_n c_n U)^2 / w_n^2), the wall's own flow (its velocity U, the mode's coupling
+    c_n, the bins' transfer t_n) taken out. An untouched mode scores about -1 at every step
+    (not -1/2 on average with a sin^2 swing), a calm tank 0; with the wall parked the SPH
+    estimate scatters 2-3 % of E_0 about its smooth decay at d/10 (docs/results.md, "The wave
+    energy reward"). ``info["kinetic_energy"]`` is its kinetic part. Not with "paddle".
+
     ``reward="reflected"`` (disturbance "paddle" with regular incident waves only): the waves
     the agent's wall sends back, ``r = -min(sum_n |A_R,n|^2 / a_i^2, 4)``, a_i the incident
     wave's nominal amplitude and A_R,n the reflected amplitudes at the incident period and its
@@ -170,9 +185,9 @@ class WaveAbsorbEnv(FlumeEnv):
     ``max_speed`` (0.3 m/s), ``max_accel`` (3 m/s^2), ``cache_dir``, ``threads``), plus
     ``disturbance`` ("slosh", "hump" or "paddle"), ``amplitude_range`` (fraction of depth,
     default (0.03, 0.08), at most 0.15), ``modes`` (the sloshing modes "slosh" draws from,
-    default (1, 2, 3)), ``reward`` ("surface", "surface_waves", "modal_energy": the linear model's exact
-    wave energy, kinetic included, for training on ``backend="linear"``, or "reflected": see
-    Rewards), ``observe_rate`` and
+    default (1, 2, 3)), ``reward`` ("surface", "surface_waves", "wave_energy", "modal_energy": the
+    linear model's exact wave energy, kinetic included, for training on ``backend="linear"``,
+    or "reflected": see Rewards), ``observe_rate`` and
     ``time_feature`` (see Versions), ``reset_rate`` ("zero", the default, or "velocity": the
     first observation's rates, for which there is no interval yet, are the surface's
     rate from the particles' velocities, drifted over +-dt/2 (the modes' on the linear backend), so a
@@ -226,6 +241,10 @@ class WaveAbsorbEnv(FlumeEnv):
                              "reflection: it needs disturbance='paddle' with incident_motion "
                              f"'sine' or 'second_order', got disturbance={disturbance!r}, "
                              f"incident_motion={incident_motion!r}")
+        if reward == "wave_energy" and disturbance == "paddle":
+            raise ValueError("reward='wave_energy' takes out the agent's wall's own flow, not a "
+                             "far paddle's: it needs disturbance 'slosh' or 'hump', got "
+                             "disturbance='paddle' (use reward='reflected' or 'surface_waves')")
         self.reward_kind = reward
         # how the "hump" disturbance starts (v1 registers "raised"; "slosh" and "paddle" do
         # not read it)
@@ -309,6 +328,21 @@ class WaveAbsorbEnv(FlumeEnv):
 
         self.e0 = 1.0
         self._e_s = 0.0
+        self._e_kinetic = None
+        if reward == "wave_energy":
+            from solver.diagnostics import bin_half_width
+            from solver.modal import SurfaceWaveEnergy
+            k = np.arange(1, self.n_bins) * math.pi / self.length
+            w_bin = self.length / self.n_bins
+            if self.backend == "linear":        # bin means: sinc(k w / 2)
+                transfer = np.sinc(k * w_bin / (2 * math.pi))
+            else:                               # the SPH hat of half-width b: sinc^2(k b / 2)
+                b = bin_half_width(self.sim, w_bin)
+                transfer = np.sinc(k * b / (2 * math.pi)) ** 2
+            ph = self.scene.physics
+            self._wave_energy = SurfaceWaveEnergy(self.length, self.depth, self.paddle,
+                                                  self.n_bins, transfer, g=ph.g, rho=ph.rho0,
+                                                  width=self.scene.width)
         self._count_from = None       # set at reset (the reflected reward's first counted time)
         # the separation gauges' hat (FlumeEnv.elevation reads sim.probe: +-2 dx); the
         # "two_periods" window corrects its columns for it
@@ -445,7 +479,7 @@ class WaveAbsorbEnv(FlumeEnv):
             v[:, -1] = w
             self.sim.set_velocity(v)
             self.e0 = max(0.5 * self.sim.mass * float(np.sum(u * u + w * w)), 1e-12)
-        if self.reward_kind in ("surface_waves", "modal_energy"):
+        if self.reward_kind in ("surface_waves", "modal_energy", "wave_energy"):
             # linear theory's energy of the disturbance, the same for both backends (the SPH
             # particles' kinetic energy is 2-9 % below it, a mode-dependent scale)
             self.e0 = max(ph_e0, 1e-12)
@@ -518,6 +552,13 @@ class WaveAbsorbEnv(FlumeEnv):
         """The energy the reward counts (J per m of span in 2-D)."""
         if self.reward_kind == "modal_energy":
             return self.tank.wave_energy() * self.scene.width
+        if self.reward_kind == "wave_energy":
+            # the rates over an interval centred on now (the particles drifted +-dt/2, as the
+            # observation's rates are differences over an interval), the wall's velocity now
+            rate = self.sim.surface_rates(self.x_edges, eps=0.5 * self.dt)
+            pe, ke = self._wave_energy(self.heights(), rate, self.wall()[1])
+            self._e_kinetic = ke
+            return pe + ke
         return self._surface_energy(remove_mean=self.reward_kind == "surface_waves")
 
     def _record_gauges(self):
@@ -586,6 +627,7 @@ class WaveAbsorbEnv(FlumeEnv):
     def _task_info(self):
         surface = self._e_s if self.reward_kind == "surface" else self._surface_energy()
         out = {"energy": self._e_s, "surface_energy": surface, "initial_energy": self.e0,
+               **({"kinetic_energy": self._e_kinetic} if self.reward_kind == "wave_energy" else {}),
                **getattr(self, "_disturbance_info", {})}
         if self.reward_kind == "reflected":
             sep = self._sep
