@@ -34,6 +34,8 @@ successive fits was tried first and dropped: in SPH its rates were too noisy (do
 import numpy as np
 
 STATE_SOURCES = ("observer", "model")
+# the plans' default smoothing weight per reward (None: every other reward)
+SMOOTHING = {None: 10.0, "wave_energy": 30.0}
 
 
 class ModelPredictive:
@@ -56,9 +58,13 @@ class ModelPredictive:
     depth: mode n's amplitude is a priori within reset_prior / n, its rate within omega_n
     times that): the first estimate's fit of the modes' rates to the reset rates (used where
     the environment observes them).
-    ``smoothing`` (J/m per (m/s)^2, default 10): weight of sum (U_i - U_(i-1))^2 in the plan's
-    cost, whose energy is in J/m with E_0 = 1 J/m. Without it the plans are bang-bang and in
-    SPH the loop chases the fluid's answer to the jerks (docs/physics.md).
+    ``smoothing`` (J/m per (m/s)^2, default 10; 30 for ``reward="wave_energy"``): weight of
+    sum (U_i - U_(i-1))^2 in the plan's cost, whose energy is in J/m with E_0 = 1 J/m.
+    Without it the plans are bang-bang and in SPH the loop chases the fluid's answer to the
+    jerks (docs/physics.md). The wave energy counts about twice the potential energy, so the
+    same weight against it is about twice as large: on seeds 0-2 of StrokeLimitedAbsorb-v2 in
+    SPH at d/10, 10 and 15 chased (mean -80.6, -62.2), 20 and 40 did not (-52.1, -52.4); 30
+    sits between those two (docs/results.md, "The wave energy reward").
     The defaults were chosen on seeds 0-2 of StrokeLimitedAbsorb-v0 in SPH at d/10.
 
     ``estimate(obs)`` advances the filter by one interval: the policy calls it once a step.
@@ -66,7 +72,7 @@ class ModelPredictive:
     holds the last QP's status and seconds."""
 
     def __init__(self, env, state="observer", horizon=100, model_zeta=0.0, linear_modes=32,
-                 surface_noise=5e-4, process_noise=(1e-4, 2e-3), smoothing=10.0,
+                 surface_noise=5e-4, process_noise=(1e-4, 2e-3), smoothing=None,
                  rate_noise=2e-3, reset_prior=None):
         from sph_gym.bound import linear_twin
         self.env = e = env.unwrapped
@@ -95,6 +101,8 @@ class ModelPredictive:
         if not (isinstance(reset_prior, (int, float)) and reset_prior > 0):
             raise ValueError(f"reset_prior must be a number > 0 (m) or None, got {reset_prior!r}")
         self.rate_noise, self.reset_prior = float(rate_noise), float(reset_prior)
+        if smoothing is None:
+            smoothing = SMOOTHING.get(e.reward_kind, SMOOTHING[None])
         if not (isinstance(smoothing, (int, float)) and smoothing >= 0):
             raise ValueError(f"smoothing must be a number >= 0, got {smoothing!r}")
         self.smoothing = float(smoothing)

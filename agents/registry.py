@@ -20,6 +20,8 @@ ENV_BASELINES = {
     "sph_gym/StrokeLimitedAbsorb-v0": ("tuned_absorber", "linear_absorber", "zero"),
     "sph_gym/ReflectAbsorb-v0": ("tuned_absorber", "scheduled_absorber", "awas", "linear_absorber",
                                  "zero"),
+    "sph_gym/WaveAbsorb-v3": ("tuned_absorber", "linear_absorber", "zero"),
+    "sph_gym/StrokeLimitedAbsorb-v2": ("tuned_absorber", "linear_absorber", "zero"),
 }
 
 # baselines whose settings were tuned per environment on seeds apart from the evaluations'
@@ -40,6 +42,12 @@ TUNED_BASELINES = {
     "sph_gym/StrokeLimitedAbsorb-v0": {"tuned_absorber": {"gain_factor": 0.35, "drift_time": 4.0}},
     "sph_gym/WaveAbsorb-v0": {"tuned_absorber": {"gain_factor": 0.8, "drift_time": 3.0}},
     "sph_gym/WaveAbsorb-v1": {"tuned_absorber": {"gain_factor": 0.9, "drift_time": 0.0}},
+    # the wave-energy versions on the same grids (session 32, python benchmarks/stroke_limited.py
+    # tune --env sph_gym/StrokeLimitedAbsorb-v2, --env sph_gym/WaveAbsorb-v3 --gains 0.6 0.7 ...
+    # 1.2): StrokeLimitedAbsorb-v2 gain 0.35 without re-centring -70.73 (v0's 0.35 / 4 s
+    # -70.89 on it), WaveAbsorb-v3 gain 0.9 without re-centring -27.21 (0.8: -27.34)
+    "sph_gym/StrokeLimitedAbsorb-v2": {"tuned_absorber": {"gain_factor": 0.35, "drift_time": 0.0}},
+    "sph_gym/WaveAbsorb-v3": {"tuned_absorber": {"gain_factor": 0.9, "drift_time": 0.0}},
     "sph_gym/WaveMachine-v0": {"tuned_biesel": {"ramp_periods": 0.25, "stroke_factor": 1.04}},
     "sph_gym/ReflectAbsorb-v0": {
         "tuned_absorber": {"gain_factor": 0.5, "drift_time": 0.0},
@@ -52,7 +60,7 @@ TUNED_BASELINES = {
 # (sph_gym.SAME_TASK_AS), which none of the baselines reads (the absorbers read their wall
 # gauge; measured: identical returns to the last digit on 30 seeds of the linear backend,
 # docs/results.md "Issue 12's last rows"): the same baselines and tuned settings
-from sph_gym import SAME_TASK_AS  # noqa: E402
+from sph_gym import SAME_DYNAMICS_AS, SAME_TASK_AS  # noqa: E402
 
 for _new, _old in SAME_TASK_AS.items():
     ENV_BASELINES[_new] = ENV_BASELINES[_old]
@@ -62,10 +70,15 @@ for _new, _old in SAME_TASK_AS.items():
 def table_entry(table, env_id):
     """``env_id``'s entry of a per-env-id table (a hyperparameter file), or None: a version
     that differs from an older one in its first observation only (``sph_gym.SAME_TASK_AS``)
-    uses the older one's entry unless it has its own."""
-    if env_id in table:
-        return table[env_id]
-    return table.get(SAME_TASK_AS.get(env_id))
+    or in its reward only (``sph_gym.SAME_DYNAMICS_AS``) uses the older one's entry (followed
+    back through the versions) unless it has its own."""
+    seen = set()
+    while env_id is not None and env_id not in seen:
+        if env_id in table:
+            return table[env_id]
+        seen.add(env_id)
+        env_id = SAME_TASK_AS.get(env_id, SAME_DYNAMICS_AS.get(env_id))
+    return None
 
 
 def tuned_settings(env, name):

@@ -21,6 +21,8 @@ ENVS = {
     "sph_gym/ReflectAbsorb-v0": "sph_gym.envs.wave_absorb:ReflectAbsorbEnv",
     "sph_gym/WaveAbsorb-v2": "sph_gym.envs.wave_absorb:WaveAbsorbEnv",
     "sph_gym/StrokeLimitedAbsorb-v1": "sph_gym.envs.wave_absorb:StrokeLimitedAbsorbEnv",
+    "sph_gym/WaveAbsorb-v3": "sph_gym.envs.wave_absorb:WaveAbsorbEnv",
+    "sph_gym/StrokeLimitedAbsorb-v2": "sph_gym.envs.wave_absorb:StrokeLimitedAbsorbEnv",
 }
 # versions of a task that differ in their defaults only: id -> kwargs
 ENV_KWARGS = {
@@ -40,14 +42,27 @@ ENV_KWARGS = {
     "sph_gym/WaveAbsorb-v2": {"reward": "surface_waves", "observe_rate": True, "time_feature": True,
                               "hump_start": "raised", "reset_rate": "velocity"},
     "sph_gym/StrokeLimitedAbsorb-v1": {"reset_rate": "velocity"},
+    # the reward counts the whole wave energy, kinetic part included, read from the bins
+    # (reward "wave_energy"): an untouched mode scores about -1 at every step instead of
+    # swinging between 0 and -1 as its potential energy does; the task value of the
+    # observation is that ratio too. Nothing else differs from their predecessors.
+    "sph_gym/WaveAbsorb-v3": {"reward": "wave_energy", "observe_rate": True, "time_feature": True,
+                              "hump_start": "raised", "reset_rate": "velocity"},
+    "sph_gym/StrokeLimitedAbsorb-v2": {"reset_rate": "velocity", "reward": "wave_energy"},
 }
 # versions that differ from an older one in the first observation only (its rates): the same
 # dynamics, rewards, starting states, baselines and optimal-control bounds
 SAME_TASK_AS = {"sph_gym/WaveAbsorb-v2": "sph_gym/WaveAbsorb-v1",
                 "sph_gym/StrokeLimitedAbsorb-v1": "sph_gym/StrokeLimitedAbsorb-v0"}
+# versions that differ from an older one in the reward (and the observation's task value, the
+# reward's energy ratio) only: the same dynamics and starting states, so the training
+# hyperparameters carry over (agents.registry.table_entry); baselines are re-tuned and bounds
+# recomputed for the new reward
+SAME_DYNAMICS_AS = {"sph_gym/WaveAbsorb-v3": "sph_gym/WaveAbsorb-v2",
+                    "sph_gym/StrokeLimitedAbsorb-v2": "sph_gym/StrokeLimitedAbsorb-v1"}
 # each task's newest version (what the scripts of agents/ and benchmarks/ default to)
-LATEST = {"WaveMachine": "sph_gym/WaveMachine-v0", "WaveAbsorb": "sph_gym/WaveAbsorb-v2",
-          "StrokeLimitedAbsorb": "sph_gym/StrokeLimitedAbsorb-v1",
+LATEST = {"WaveMachine": "sph_gym/WaveMachine-v0", "WaveAbsorb": "sph_gym/WaveAbsorb-v3",
+          "StrokeLimitedAbsorb": "sph_gym/StrokeLimitedAbsorb-v2",
           "ReflectAbsorb": "sph_gym/ReflectAbsorb-v0"}
 ENV_IDS = tuple(ENVS)
 
@@ -60,4 +75,5 @@ def _register():
 
 _register()
 
-__all__ = ["ENVS", "ENV_IDS", "ENV_KWARGS", "LATEST", "SAME_TASK_AS", "__version__"]
+__all__ = ["ENVS", "ENV_IDS", "ENV_KWARGS", "LATEST", "SAME_DYNAMICS_AS", "SAME_TASK_AS",
+           "__version__"]

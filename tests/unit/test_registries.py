@@ -98,3 +98,23 @@ def test_observation_only_versions_share_their_predecessors_entries():
                                 "sph_gym/StrokeLimitedAbsorb-v1") == 1
     with pytest.raises(SystemExit, match="no entry for 'sph_gym/Nothing-v0'"):
         load_hyperparams("ppo", "sph_gym/Nothing-v0")
+
+
+def test_reward_only_versions_share_hyperparameters_not_tuned_settings():
+    """A version that differs from an older one in its reward only (sph_gym.SAME_DYNAMICS_AS)
+    has the older one's dynamics and observation layout, its training hyperparameters (back
+    through every version: StrokeLimitedAbsorb-v2 -> v1 -> v0), and its own tuned baselines."""
+    import gymnasium as gym
+    import sph_gym
+    from agents import registry
+    from agents.train import load_hyperparams
+    for new, old in sph_gym.SAME_DYNAMICS_AS.items():
+        kn, ko = sph_gym.ENV_KWARGS[new], sph_gym.ENV_KWARGS.get(old, {})
+        assert kn["reward"] == "wave_energy" and {k: v for k, v in kn.items() if k != "reward"} == {
+            k: v for k, v in ko.items() if k != "reward"}
+        assert gym.spec(new).entry_point == gym.spec(old).entry_point
+        assert registry.baseline_names(new) == registry.baseline_names(old)
+        assert "tuned_absorber" in registry.TUNED_BASELINES[new]
+    assert load_hyperparams("ppo", "sph_gym/StrokeLimitedAbsorb-v2") == load_hyperparams(
+        "ppo", "sph_gym/StrokeLimitedAbsorb-v0")
+    assert registry.table_entry({"a": 1}, "sph_gym/StrokeLimitedAbsorb-v2") is None
