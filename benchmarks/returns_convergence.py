@@ -4,8 +4,9 @@ result CSVs of earlier runs (no simulation), on the seeds every resolution share
     python benchmarks/returns_convergence.py [--seeds 1000 1009] [--row LABEL POLICY GLOB10 GLOB20 GLOB30 ...]
 
 Without ``--row`` it prints the rows of docs/results.md's "Issue 12's last rows" (session 30)
-and of "New versions that see the first rate" (session 31: StrokeLimitedAbsorb-v1 and
-WaveAbsorb-v2).
+of "New versions that see the first rate" (session 31: StrokeLimitedAbsorb-v1 and
+WaveAbsorb-v2) and of "The wave energy reward" (session 32: StrokeLimitedAbsorb-v2 and
+WaveAbsorb-v3).
 Each GLOB is a file pattern (halves of a run in several files are joined by seed; "-" for a
 resolution not run). Three CSV layouts are read: ``agents.evaluate``'s (policy, seed,
 return), ``benchmarks/stroke_limited.py``'s (seed, one column per policy) and
@@ -26,6 +27,7 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 R = "benchmarks/results/"
 SL = R + "stroke_limited_distill_session30"
 SL31, WA31 = R + "stroke_limited_distill_session31", R + "wave_absorb_v2_session31"
+WE32 = R + "wave_energy_session32"
 # each task's CSV pattern per resolution (d/10, d/20, d/30) and the policies read from them:
 # the baselines (and agents) of issue 12's tasks, seeds 1000-1009
 SOURCES = [
@@ -47,6 +49,12 @@ SOURCES = [
     ("WaveAbsorb-v2", ("mpc", "distill_wa_s31"),
      (WA31 + "/d10/stroke_limited_sph_10.csv", WA31 + "/d20_seeds_*/stroke_limited_sph_20.csv",
       WA31 + "/d30_seeds_*/stroke_limited_sph_30.csv")),
+    ("StrokeLimitedAbsorb-v2", ("tuned_absorber", "mpc", "distill_sl_s32"),
+     (WE32 + "/sl_d10/stroke_limited_sph_10.csv", WE32 + "/sl_d20_seeds_*/stroke_limited_sph_20.csv",
+      WE32 + "/sl_d30_seeds_*/stroke_limited_sph_30.csv")),
+    ("WaveAbsorb-v3", ("tuned_absorber", "mpc", "distill_wa_s32"),
+     (WE32 + "/wa_d10/stroke_limited_sph_10.csv", WE32 + "/wa_d20_seeds_*/stroke_limited_sph_20.csv",
+      WE32 + "/wa_d30_seeds_*/stroke_limited_sph_30.csv")),
     ("ReflectAbsorb-v0", ("tuned_absorber", "ppo_reflect"),
      tuple(R + f"reflect_absorb_session29/reflect_absorb_d{k}.csv" for k in (10, 20, 30))),
 ]

@@ -97,8 +97,8 @@ class WaveAbsorbEnv(FlumeEnv):
 
     ## Observation Space
     ``Box(float32)`` of ``n_bins + 3`` values: the ``n_bins`` surface elevations eta/d (in
-    [-1, 3]), wall position / max_stroke and velocity / max_speed (in [-1, 1]), and the surface
-    energy over the initial disturbance energy (in [0, 4]).
+    [-1, 3]), wall position / max_stroke and velocity / max_speed (in [-1, 1]), and the energy
+    the reward counts over the initial disturbance energy (in [0, 4]).
 
     ## Rewards
     ``r = -E_s / E_0``: the surface (potential) energy ``E_s = rho g / 2 * sum(eta^2 dx) * width``
@@ -167,6 +167,8 @@ class WaveAbsorbEnv(FlumeEnv):
     raise ``solver.SimulationError``.
 
     ## Versions
+    * v3: v2 with ``reward="wave_energy"`` (E the wave energy, kinetic part included, from the
+      bins: see Rewards); the last observation value is E / E_0.
     * v2: v1 with ``reset_rate="velocity"``: the first observation's rates are the surface's
       rates from the particles' velocities (v1's are 0, so a "slosh" that starts flat and rising reads as still
       water at reset, whatever its mode and amplitude).
@@ -666,7 +668,7 @@ class StrokeLimitedAbsorbEnv(WaveAbsorbEnv):
     | 2 n_bins | wall position / max_stroke | [-1, 1] |
     | 2 n_bins + 1 | wall velocity / max_speed | [-1, 1] |
     | 2 n_bins + 2 | time / episode_seconds | [0, 1] |
-    | 2 n_bins + 3 | surface energy about the mean / E_0 | [0, 4] |
+    | 2 n_bins + 3 | surface energy about the mean / E_0 (v2: the wave energy / E_0) | [0, 4] |
 
     With the rate the observation carries the modes' phases (a height field alone does not).
 
@@ -675,8 +677,12 @@ class StrokeLimitedAbsorbEnv(WaveAbsorbEnv):
     rho g / 2 sum_b (eta_b - mean eta)^2 dx_b (the wall's displacement raises the mean level:
     not a wave), ``E_0`` the disturbance's energy in linear theory, rho g L a^2 / 4 per metre of
     span: the untouched mode averages -1/2 per step (its energy is potential half the time).
-    Measured from the surface on both backends alike; a kinetic part measured from SPH counted
-    the fluid's acoustic breathing after the wall's jerks and was dropped.
+    Measured from the surface on both backends alike.
+
+    v2: ``reward="wave_energy"``, E the whole wave energy above the still tank, kinetic part
+    included, from the bins' elevations and rates (see ``WaveAbsorbEnv``, Rewards): the
+    untouched mode scores about -1 at every step (the numerical damping aside), a calm tank 0;
+    the last observation value is that ratio.
 
     ## Starting State
     The settled still tank with the velocity field of mode 1 (``modes``), flat and rising,
@@ -692,6 +698,8 @@ class StrokeLimitedAbsorbEnv(WaveAbsorbEnv):
     linear modal model (``solver.modal``; thousands of steps per second) for pre-training.
 
     ## Versions
+    * v2: v1 with ``reward="wave_energy"`` (the wave energy, kinetic part included: see
+      Rewards); its tuned absorber re-tuned on that reward.
     * v1: ``reset_rate="velocity"``: the first observation's rates are the surface's
       rates from the particles' velocities, so the rising mode is seen at reset.
     * v0: the first observation's rates are 0 (every episode's first observation is the still
