@@ -24,7 +24,7 @@ all the model's modes -- predicted with the model from the last estimate and the
 measured motion over the interval, corrected by the bins' elevations less the mean rise the
 wall's displacement makes. It starts from the still tank (a disturbance that starts flat is
 found within the first intervals) or, where the first observation carries the surface's
-rates (``reset_rate="velocity"``: StrokeLimitedAbsorb-v1, WaveAbsorb-v2), from the
+rates (``reset_rate="velocity"``: StrokeLimitedAbsorb-v1/v2, WaveAbsorb-v2/v3), from the
 modes' rates those give: a regularised least-squares fit (the Gaussian prior of
 ``reset_prior``, the rates' noise ``rate_noise``), so the first command already answers a
 mode that starts flat and rising. A least-squares fit of the first modes with rates from two

@@ -3,7 +3,10 @@ environment's default configuration, with WaveMachine-v0's wave-height error aga
 (the Biesel sine's measured height at the probe) beside it.
 
     python benchmarks/env_speed.py [--steps N] [--threads 1 2] [--repeats 3] [--preset fast]
-                                   [--out benchmarks/results]
+                                   [--out benchmarks/results] [--envs ID ... --tag NAME]
+
+``--envs``: other env ids (a WaveAbsorb-type one runs its mode-1 start, as WaveAbsorb-v0
+does), written as ``env_speed_NAME.*`` (``--tag``, needed with ``--envs``).
 
 Each configuration runs ``--repeats`` times in fresh processes and the fastest is kept (a
 shared two-core machine is noisy; the table gives the slowest beside it).
@@ -64,15 +67,25 @@ def main(argv=None):
     p.add_argument("--preset", default="fast", help="the environments' solver preset "
                    "(sph_gym.presets.PRESETS; default fast); not fast: writes env_speed_PRESET.*")
     p.add_argument("--out", default=os.path.join(HERE, "results"))
+    p.add_argument("--envs", nargs="+", default=None, help="env ids instead of the default two")
+    p.add_argument("--tag", default=None, help="with --envs: outputs env_speed_TAG.*")
     a = p.parse_args(argv)
+    if (a.envs is None) != (a.tag is None):
+        raise SystemExit("--envs and --tag go together (the default two write env_speed.*)")
     from sph_gym.presets import PRESETS
     if a.preset not in PRESETS:
         raise SystemExit(f"--preset must be one of {sorted(PRESETS)}, got {a.preset!r}")
     stem = "env_speed" if a.preset == "fast" else f"env_speed_{a.preset}"
+    if a.tag:
+        stem += f"_{a.tag}"
+    cases = (("sph_gym/WaveMachine-v0", {"height": 0.025, "period": 1.0}),
+             ("sph_gym/WaveAbsorb-v0", {"mode": 1, "amplitude": 0.015}))
+    if a.envs:
+        cases = tuple((i, dict(cases)[i] if i in dict(cases) else {"mode": 1, "amplitude": 0.015})
+                      for i in a.envs)
     os.makedirs(a.out, exist_ok=True)
     rows = []
-    for env_id, options in (("sph_gym/WaveMachine-v0", {"height": 0.025, "period": 1.0}),
-                            ("sph_gym/WaveAbsorb-v0", {"mode": 1, "amplitude": 0.015})):
+    for env_id, options in cases:
         for th in a.threads:
             code = CODE.format(threads=th, env_id=env_id, steps=a.steps, options=repr(options),
                                preset=a.preset)
@@ -89,6 +102,8 @@ def main(argv=None):
             rows.append(row)
             print(json.dumps(row), flush=True)
     pre = "" if a.preset == "fast" else f" --preset {a.preset}"
+    if a.envs:
+        pre += " --envs " + " ".join(a.envs) + f" --tag {a.tag}"
     md = [f"Command: `python benchmarks/env_speed.py --steps {a.steps} --repeats {a.repeats}{pre}` on "
           f"{os.cpu_count()} cores; best of {a.repeats} runs (slowest in brackets).\n",
           "| env | threads | particles | dx (m) | env steps/s | simulated s per wall s | solver sub-steps per step | wave height vs Biesel |",

@@ -9,6 +9,11 @@ reads the tank's wave energy, in three checks (docs/results.md, "The wave energy
 * **exact**: the linear backend, random commands up to half the wall's speed (seed 3, reset
   seed 4, 60 steps) with 32, 64 and 128 model modes: the largest gap between the estimate
   and the model's exact energy, over E_0 (beyond 32 modes the bins alias the short ones);
+* **spectrum**: SPH, WaveAbsorb-v3 at d/10, seed 1000 (mode 3), the wall parked: the bins'
+  cosine transform at every solver step over 4 s, split at 3 Hz (FFT of the record): each
+  mode's amplitude rms below and above 3 Hz, the strongest frequency above 3 Hz against the
+  acoustic mode of that shape, c0 sqrt((pi / 2d)^2 + k_n^2) / 2 pi, and the kinetic energy the
+  part above 3 Hz adds, over E_0;
 * **moving wall**: SPH, the piston at full speed (two steps of action 1): the bins' rates from
   the particles (fold lines drifting with the wall, and held still as before session 32)
   against the heights' one-sided difference over 2 ms.
@@ -53,6 +58,40 @@ def exact(env_id, modes):
         worst = max(worst, abs(-r * e.e0 - ex) / e.e0)
         worst_pe = max(worst_pe, abs(e._surface_energy(remove_mean=True) - ex) / e.e0)
     return worst, worst_pe, top
+
+
+def spectrum(threads, seconds=4.0):
+    import gymnasium as gym
+    env = gym.make("sph_gym/WaveAbsorb-v3", threads=threads)
+    e = env.unwrapped
+    env.reset(seed=1000)
+    we = e._wave_energy
+    sim = e.sim
+    ts, A = [], []
+    sim.command_wall(0.0, e.dt)
+    t_end = sim.time + seconds
+    while sim.time < t_end:
+        sim.step()
+        ts.append(sim.time)
+        A.append(we.dct @ e.heights())
+    ts, A = np.array(ts) - ts[0], np.array(A)
+    h = float(np.median(np.diff(ts)))
+    tu = np.arange(0.0, ts[-1], h)
+    rows = []
+    for n in range(1, 7):
+        a = np.interp(tu, ts, A[:, n - 1])
+        a = a - a.mean()
+        f = np.fft.rfftfreq(len(a), h)
+        F = np.fft.rfft(a)
+        high = np.fft.irfft(np.where(f >= 3.0, F, 0), len(a))
+        low = a - high
+        P = np.abs(np.fft.rfft(a * np.hanning(len(a))))
+        m = f >= 3.0
+        f_peak = float(f[m][np.argmax(P[m])])
+        f_ac = sim.c0 * math.sqrt((math.pi / (2 * e.depth)) ** 2 + we.k[n - 1] ** 2) / (2 * math.pi)
+        ke_high = we.scale * float(np.mean((np.gradient(high, h) / we.omega[n - 1]) ** 2)) / e.e0
+        rows.append((n, low.std(), high.std(), f_peak, f_ac, ke_high))
+    return e._disturbance_info["mode"], rows
 
 
 def moving_wall(threads):
@@ -105,6 +144,12 @@ def main():
         for m in (32, 64, 128):
             w, wp, top = exact(env_id, m)
             print(f"| {env_id.split('/')[1]} | {m} | {w:.4f} | {wp:.3f} | {top:.2f} |")
+    mode, rows = spectrum(a.threads)
+    print(f"\n## The parked tank's modes above 3 Hz (SPH, WaveAbsorb-v3 d/10, seed 1000: mode {mode}, 4 s at every step)\n")
+    print("| mode | amplitude rms below 3 Hz (m) | above 3 Hz (m) | strongest above 3 Hz (Hz) | acoustic mode of that shape (Hz) | kinetic energy of the part above 3 Hz / E_0 |")
+    print("|---|---|---|---|---|---|")
+    for n, lo, hi, fp, fa, ke in rows:
+        print(f"| {n} | {lo:.2e} | {hi:.2e} | {fp:.2f} | {fa:.1f} | {ke:.1e} |")
     U, fd, new, held = moving_wall(a.threads)
     print(f"\n## The bins' rates at a moving piston (U = {U:.3f} m/s, WaveAbsorb-v3 d/10)\n")
     print("| bin | heights' difference (m/s) | particles' rate, fold lines drifting | fold lines held |")

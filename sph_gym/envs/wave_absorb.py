@@ -236,7 +236,7 @@ class WaveAbsorbEnv(FlumeEnv):
         check_choice("reward", reward, REWARDS)
         if reward == "modal_energy" and kwargs.get("backend", "sph") != "linear":
             raise ValueError("reward='modal_energy' is the linear model's exact energy: it needs "
-                             "backend='linear' (score SPH runs with 'surface_waves')")
+                             "backend='linear' (in SPH use 'wave_energy', its reading from the surface)")
         if reward == "reflected" and (disturbance != "paddle"
                                       or incident_motion not in ("sine", "second_order")):
             raise ValueError("reward='reflected' separates regular incident waves from their "

@@ -2,7 +2,8 @@
 # Session 32: the wave-energy versions (StrokeLimitedAbsorb-v2, WaveAbsorb-v3: reward
 # "wave_energy"), their bounds on the linear model, the model-predictive controller and a
 # network distilled from it, at d/10, d/20 and d/30 on seeds 1000-1029; one thread per job,
-# the two queues side by side (sh run.sh A & sh run.sh B). From the repository root.
+# the two queues side by side (sh run.sh A & sh run.sh B). From the repository root. The
+# networks are kept in benchmarks/results/models/distill_{StrokeLimitedAbsorb-v2,WaveAbsorb-v3}_session32/.
 export NUMBA_NUM_THREADS=1 OMP_NUM_THREADS=1
 R=benchmarks/results/wave_energy_session32
 SL=sph_gym/StrokeLimitedAbsorb-v2
