@@ -62,7 +62,7 @@ class ModelPredictive:
     sum (U_i - U_(i-1))^2 in the plan's cost, whose energy is in J/m with E_0 = 1 J/m.
     Without it the plans are bang-bang and in SPH the loop chases the fluid's answer to the
     jerks (docs/physics.md). The wave energy counts about twice the potential energy, so the
-    same weight against it is about twice as large: on seeds 0-2 of StrokeLimitedAbsorb-v2 in
+    weight needs to be about twice as large for the same effect: on seeds 0-2 of StrokeLimitedAbsorb-v2 in
     SPH at d/10, 10 and 15 chased (mean -80.6, -62.2), 20 and 40 did not (-52.1, -52.4); 30
     sits between those two (docs/results.md, "The wave energy reward").
     The defaults were chosen on seeds 0-2 of StrokeLimitedAbsorb-v0 in SPH at d/10.

@@ -104,6 +104,8 @@ def main(argv=None):
     pre = "" if a.preset == "fast" else f" --preset {a.preset}"
     if a.envs:
         pre += " --envs " + " ".join(a.envs) + f" --tag {a.tag}"
+    if a.threads != [1, 2]:
+        pre += " --threads " + " ".join(str(t) for t in a.threads)
     md = [f"Command: `python benchmarks/env_speed.py --steps {a.steps} --repeats {a.repeats}{pre}` on "
           f"{os.cpu_count()} cores; best of {a.repeats} runs (slowest in brackets).\n",
           "| env | threads | particles | dx (m) | env steps/s | simulated s per wall s | solver sub-steps per step | wave height vs Biesel |",

@@ -441,7 +441,7 @@ def test_sph_wave_energy_holds_still_with_the_wall_parked(env_id):
     """In SPH, with the wall parked, a sloshing mode's wave energy read from the bins changes
     smoothly (the numerical damping) where its potential energy swings from 0 to E_0: over
     0.5-3 s its step-to-step scatter about a quadratic trend is under 5 % of E_0 (measured
-    2.4 % / 2.0 % at d/10, 1.0 % / 0.3 % at d/20: benchmarks/wave_energy.py), and it starts within 10 % of linear theory's E_0 (the particles'
+    2.4 % / 2.0 % at d/10, 0.9 % / 0.3 % at d/20: benchmarks/wave_energy.py), and it starts within 15 % below to 2 % above linear theory's E_0 (the particles'
     kinetic energy is 2-9 % below it)."""
     env = gym.make(env_id, reward="wave_energy", threads=1)
     e = env.unwrapped
