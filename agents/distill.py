@@ -1,8 +1,8 @@
 """Distil a teacher controller into a neural policy with DAgger (Ross, Gordon & Bagnell 2011).
 
-    python -m agents.distill --env sph_gym/StrokeLimitedAbsorb-v1 --teacher mpc \\
+    python -m agents.distill --env sph_gym/StrokeLimitedAbsorb-v2 --teacher mpc \\
         [--iterations 4] [--episodes 12] [--seed 0] [--env-kwargs '{"dx": 0.03}'] \\
-        [--epochs 300] [--out runs/distill_StrokeLimitedAbsorb-v1]
+        [--epochs 300] [--out runs/distill_StrokeLimitedAbsorb-v2]
 
 The teacher (a name in ``agents.baselines.BASELINES``; ``mpc`` is ``agents.mpc
 .ModelPredictive``, which solves a QP on the linear model at every step) labels every state

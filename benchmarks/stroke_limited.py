@@ -1,9 +1,9 @@
-"""The stroke-limited absorber (sph_gym/StrokeLimitedAbsorb-v1 by default): tune its classic baseline,
+"""The stroke-limited absorber (sph_gym/StrokeLimitedAbsorb-v2 by default, ``sph_gym.LATEST``): tune its classic baseline,
 then the table of returns and normalised scores against the optimal-control bound (``table``
-also serves any WaveAbsorb-type env: ``--env sph_gym/WaveAbsorb-v2 --baseline linear_absorber``).
+also serves any WaveAbsorb-type env: ``--env sph_gym/WaveAbsorb-v3 --baseline linear_absorber``).
 
     python benchmarks/stroke_limited.py tune  [--seeds 0-19] [--gains 0.2 0.25 ...] [--env-kwargs '{"paddle": "flap"}']
-        [--env sph_gym/WaveAbsorb-v2]
+        [--env sph_gym/WaveAbsorb-v3]
     python benchmarks/stroke_limited.py speed [--threads 1]
     python benchmarks/stroke_limited.py plot  [--seed 1000] [--model runs/.../best_model.zip]
     python benchmarks/stroke_limited.py summary CSV [CSV ...] [--baseline tuned_absorber] [--first N]
