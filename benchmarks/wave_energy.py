@@ -107,12 +107,12 @@ def moving_wall(threads):
     snap = sim.snapshot()
     h0 = e.heights()
     new = sim.surface_rates(e.x_edges, eps=d)
-    keep = dg.wall_extent_rate
-    dg.wall_extent_rate = lambda s, z=None: (np.zeros_like(z), np.zeros_like(z))
+    keep = dg._wall_cuts       # the fold lines held still: their rates set to 0
+    dg._wall_cuts = lambda s, z=None: (keep(s, z)[0], (np.zeros_like(z), np.zeros_like(z)))
     try:
         held = sim.surface_rates(e.x_edges, eps=d)
     finally:
-        dg.wall_extent_rate = keep
+        dg._wall_cuts = keep
     sim.command_wall(U / e._lever, 1e-6)
     sim.advance(d)
     h1 = e.heights()

@@ -89,8 +89,7 @@ def surface_rates(sim, x_edges, eps=1e-6):
     pt = sim.particles
     vol = sim.mass / pt.rho
     z = pt.x[:, -1]
-    lo, hi = wall_extent(sim, z)
-    ulo, uhi = wall_extent_rate(sim, z)
+    (lo, hi), (ulo, uhi) = _wall_cuts(sim, z)     # the fold lines and their rates, at once
     order = np.argsort(centres, kind="stable")
     sums = [_hat_sums(np.ascontiguousarray(pt.x[:, 0] + sign * eps * pt.v[:, 0]),
                       lo + sign * eps * ulo, hi + sign * eps * uhi, vol, centres, order, float(b))
