@@ -6,8 +6,8 @@
 The irregular sea's peak band arrives at 3 d with ~0.92 of its energy at d/20 and d/30 alike;
 a regular wave at the band's centre (T 0.87 s, H 0.02 m, depth 0.3 m, piston) in the same
 tank as ``validation.irregular_generation`` (3 d to the gauge, then one peak wavelength of
-open flume and one of absorbing zone) reads 0.974 of Biesel's height in its first window and
-~0.955 later. These runs split it, one suspect per measurement:
+open flume and one of absorbing zone) read 0.974 of Biesel's height in its first window and
+~0.955 later in session 33's ad hoc runs (here: an incident height of 0.978 and 0.960 late). These runs split it, one suspect per measurement:
 
 * **plain** (100 s): gauges every 0.075 m from 1 d; per window of 9 periods the height at 1 d
   and 3 d against Biesel, the loss per wavelength between them, and the waves reflected from
@@ -22,14 +22,15 @@ open flume and one of absorbing zone) reads 0.974 of Biesel's height in its firs
   like its late windows, it is in the medium the waves leave behind.
 * **the arrangement alone** (36 s each): the settled tank with one layer displaced at random
   by up to 0.15 dx before the wave starts -- the top 2.5 dx (downwards only), the interior
-  below 6 dx, or everything within 1 d of the paddle: which layer's disorder gives the first
+  below 6 dx, everything within 1 d of the paddle, or the paddle face's band (within
+  3 dx): which layer's disorder gives the first
   windows the late deficit, and where (at 1 d or between 1 d and 3 d).
 
 * **irregular** (``--parts irregular``, not in the default): the JONSWAP sea of
   ``validation.irregular_generation`` under the same scheme, its Hm0 and band ratios.
 
 Default scheme: the "waves" preset's (``--scheme`` settings replace its own). One Numba thread
-is enough; ~8 min at d/20 (the irregular part ~3 min more). Writes ``benchmarks/results/<name>.md`` (default
+is enough; ~9 min at d/20 (the irregular part ~3 min more). Writes ``benchmarks/results/<name>.md`` (default
 ``long_record_split_d<n>``).
 """
 import argparse
@@ -52,9 +53,9 @@ from sph_gym.presets import PRESETS  # noqa: E402
 
 T, H, DEPTH, XG = 0.87, 0.02, 0.3, 0.9
 OFF, ON = 28.0, 48.0                     # the gated run: first train until OFF, second from ON
-LAYERS = ((0, 2.5), (2.5, 6), (6, 100))
-REGIONS = ((0.0, 1.0), (2.0, 4.0))           # x from the paddle (depths) of those measures
-PERTURB_DX = 0.15                        # the arrangement-alone runs' displacement (dx)   # distance below the local surface (dx)
+LAYERS = ((0, 2.5), (2.5, 6), (6, 100))   # distance below the local surface (dx)
+REGIONS = ((0.0, 1.0), (2.0, 4.0))       # x from the paddle (depths) of those measures
+PERTURB_DX = 0.15                        # the arrangement-alone runs' displacement (dx)
 
 
 def tank(n, scheme, gated=False):
@@ -124,7 +125,9 @@ def drift(x0, pid0, sim, span):
 def perturb(sim, dx, layer, amp, seed=0):
     """Displace the settled particles of ``layer`` ("surface": within 2.5 dx of the top;
     "interior": deeper than 6 dx, off the bed by 1.5 dx; "near paddle": within 1 d of the
-    paddle, every depth off the bed by 1.5 dx; all off the end walls by 1.5 dx) by uniform random
+    paddle, every depth off the bed by 1.5 dx; these off the end walls by 1.5 dx; "paddle
+    band": within H = 3 dx of the paddle, off the bed by 1.5 dx, kept 0.3 dx off the paddle's
+    face) by uniform random
     offsets of up to ``amp`` dx (a surface particle only downwards, so the surface stays
     where it was), with the hydrostatic pressure of the new depth (``set_fluid``)."""
     st = sim.state
@@ -133,12 +136,15 @@ def perturb(sim, dx, layer, amp, seed=0):
     surface = x[:, 1] > top - 2.5 * dx
     sel = {"surface": surface,
            "interior": (x[:, 1] < top - 6 * dx) & (x[:, 1] > 1.5 * dx),
-           "near paddle": (x[:, 0] < DEPTH) & (x[:, 1] > 1.5 * dx)}[layer]
-    sel &= (x[:, 0] > 1.5 * dx) & (x[:, 0] < sim.scene.meta["length"] - 1.5 * dx)
+           "near paddle": (x[:, 0] < DEPTH) & (x[:, 1] > 1.5 * dx),
+           "paddle band": (x[:, 0] < 3 * dx) & (x[:, 1] > 1.5 * dx)}[layer]
+    if layer != "paddle band":
+        sel &= (x[:, 0] > 1.5 * dx) & (x[:, 0] < sim.scene.meta["length"] - 1.5 * dx)
     off = np.random.default_rng(seed).uniform(-amp * dx, amp * dx, size=(int(sel.sum()), 2))
     off[surface[sel], 1] = np.minimum(off[surface[sel], 1], 0.0)
     xn = x.copy()
     xn[sel] += off
+    xn[sel, 0] = np.maximum(xn[sel, 0], 0.3 * dx)       # (the paddle's face is at x = 0)
     ph = sim.scene.physics
     sim.set_fluid(xn, p + ph.rho0 * ph.g * (x[:, 1] - xn[:, 1]))
 
@@ -244,7 +250,7 @@ def part_arrangement(n, scheme):
     lines = [f"## The arrangement alone: one layer of the settled tank displaced by up to "
              f"{PERTURB_DX:g} dx at random before the wave starts (36 s each)", "",
              "| layer displaced " + HDR, "|---|---|---|---|---|---|---|---|"]
-    for layer in ("surface", "interior", "near paddle"):
+    for layer in ("surface", "interior", "near paddle", "paddle band"):
         sc, xs, t, eta, snaps, _, wall = run(n, scheme, False, 36.0, (0.0, 20.0), (),
                                              disorder=(layer, PERTURB_DX))
         lines += [f"| {layer} " + _row(r) for r in windows(sc, xs, t, eta,
