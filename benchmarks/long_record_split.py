@@ -12,9 +12,10 @@ open flume and one of absorbing zone) read 0.974 of Biesel's height in its first
 * **plain** (100 s): gauges every 0.075 m from 1 d; per window of 9 periods the height at 1 d
   and 3 d against Biesel, the loss per wavelength between them, and the waves reflected from
   the absorbing zone (``diagnostics.reflection_three_gauge`` over the gauges at 2-4 d); the
-  particles' Lagrangian mean drift (pid-tracked over 8 periods, within 1 d of the paddle
-  and at 2-4 d, by height) against Stokes' drift; the mean level at the gauges; the particle
-  arrangement in the same two regions by distance below the local surface (nearest-neighbour distance, and the share of the four nearest neighbours
+  particles' Lagrangian mean drift (pid-tracked over 8 periods, in the paddle's band within
+  3 dx, the rest of the near field to 1 d and at 2-4 d, by height) against Stokes' drift; the
+  mean level at the gauges; the particle arrangement in the same regions by distance below
+  the local surface (nearest-neighbour distance, and the share of the four nearest neighbours
   within 5 % of dx: 1 in the settled lattice).
 * **gated**: the same wave until 28 s, a 20 s pause (the wall ramps down over 2 periods and
   the absorbing zone clears the tank), then a second train from 48 s. If the second train's
@@ -54,7 +55,15 @@ from sph_gym.presets import PRESETS  # noqa: E402
 T, H, DEPTH, XG = 0.87, 0.02, 0.3, 0.9
 OFF, ON = 28.0, 48.0                     # the gated run: first train until OFF, second from ON
 LAYERS = ((0, 2.5), (2.5, 6), (6, 100))   # distance below the local surface (dx)
-REGIONS = ((0.0, 1.0), (2.0, 4.0))       # x from the paddle (depths) of those measures
+
+
+def regions(dx):
+    """Where the arrangement and the drift are measured: (label, x_lo, x_hi) in m from the
+    paddle's rest position -- its band (within H = 3 dx), the rest of the near field to 1 d,
+    and 2-4 d around the gauge."""
+    return (("0-3 dx", 0.0, 3 * dx), ("3 dx-1 d", 3 * dx, DEPTH), ("2-4 d", 2 * DEPTH, 4 * DEPTH))
+
+
 PERTURB_DX = 0.15                        # the arrangement-alone runs' displacement (dx)
 
 
@@ -82,7 +91,7 @@ def tank(n, scheme, gated=False):
 
 
 def arrangement(sim, dx):
-    """Per region of ``REGIONS`` and layer below the local surface: mean nearest-neighbour
+    """Per region of ``regions`` and layer below the local surface: mean nearest-neighbour
     distance / dx and the share of the four nearest within 5 % of dx."""
     from scipy.spatial import cKDTree
     x = sim.particles.x
@@ -92,8 +101,8 @@ def arrangement(sim, dx):
     below = (top[col] - x[:, 1]) / dx
     dd, _ = cKDTree(x).query(x, k=5)
     out = []
-    for x_lo, x_hi in REGIONS:
-        reg = (x[:, 0] > x_lo * DEPTH) & (x[:, 0] < x_hi * DEPTH)
+    for _, x_lo, x_hi in regions(dx):
+        reg = (x[:, 0] > x_lo) & (x[:, 0] < x_hi)
         for lo, hi in LAYERS:
             m = reg & (below >= lo) & (below < hi)
             out.append((float(np.mean(dd[m, 1]) / dx),
@@ -101,9 +110,9 @@ def arrangement(sim, dx):
     return out
 
 
-def drift(x0, pid0, sim, span):
+def drift(x0, pid0, sim, span, dx):
     """Lagrangian mean drift (m/s) over ``span`` s of the particles that were in each region
-    of ``REGIONS``, by their height at the start: (region, z_lo, z_hi, measured, Stokes at
+    of ``regions``, by their height at the start: (region, z_lo, z_hi, measured, Stokes at
     the layer's centre)."""
     o0, o1 = np.argsort(pid0), np.argsort(sim.particles.pid)
     xa, xb = x0[o0], sim.particles.x[o1]
@@ -111,14 +120,15 @@ def drift(x0, pid0, sim, span):
     k = 2 * math.pi / theory.wavelength(T, DEPTH)
     om, a = 2 * math.pi / T, H / 2
     out = []
-    for x_lo, x_hi in REGIONS:
-        sel = (xa[:, 0] > x_lo * DEPTH) & (xa[:, 0] < x_hi * DEPTH)
+    for label, x_lo, x_hi in regions(dx):
+        sel = (xa[:, 0] > x_lo) & (xa[:, 0] < x_hi)
         for z_lo, z_hi in ((0, 0.1), (0.1, 0.2), (0.2, 0.25), (0.25, 0.27), (0.27, 0.29),
                            (0.29, 0.35)):
             m = sel & (xa[:, 1] >= z_lo) & (xa[:, 1] < z_hi)
             zc = 0.5 * (z_lo + min(z_hi, DEPTH))
             stokes = a * a * om * k * math.cosh(2 * k * zc) / (2 * math.sinh(k * DEPTH) ** 2)
-            out.append((f"{x_lo:g}-{x_hi:g} d", z_lo, z_hi, float(u[m].mean()), stokes))
+            if m.any():
+                out.append((label, z_lo, z_hi, float(u[m].mean()), stokes))
     return out
 
 
@@ -174,7 +184,7 @@ def run(n, scheme, gated, t_end, snap_times, drift_starts, disorder=None):
             if abs(t - t0) < dt_s / 2:
                 pending[t0] = (sim.particles.x.copy(), sim.particles.pid.copy())
             if t0 in pending and abs(t - (t0 + 8 * T)) < dt_s / 2:
-                drifts.append((t0, drift(*pending.pop(t0), sim, 8 * T)))
+                drifts.append((t0, drift(*pending.pop(t0), sim, 8 * T, sc.dx)))
     return sc, xs, g.t, g.eta, snaps, drifts, time.time() - t_wall
 
 
@@ -213,7 +223,7 @@ def _row(r):
 
 
 def _arrangement_table(snaps, times):
-    cols = [f"{a:g}-{b:g} d, {lo:g}-{hi:g} dx" for a, b in REGIONS for lo, hi in LAYERS]
+    cols = [f"{r[0]}, {lo:g}-{hi:g} dx below" for r in regions(1.0) for lo, hi in LAYERS]
     return (["| t (s) | " + " | ".join(cols) + " |", "|---|" + "---|" * len(cols)]
             + [f"| {ts:g} | " + " | ".join(f"{nn:.3f}, {lat:.2f}" for nn, lat in snaps[ts]) + " |"
                for ts in times])
@@ -250,15 +260,18 @@ def part_arrangement(n, scheme):
     lines = [f"## The arrangement alone: one layer of the settled tank displaced by up to "
              f"{PERTURB_DX:g} dx at random before the wave starts (36 s each)", "",
              "| layer displaced " + HDR, "|---|---|---|---|---|---|---|---|"]
+    arr = ["", "The arrangement after the displacement (0 s) and at 20 s, as in the plain run:", "",
+           _arrangement_table({}, ())[0].replace("| t (s) |", "| layer displaced: 0 s / 20 s |"),
+           _arrangement_table({}, ())[1]]
     for layer in ("surface", "interior", "near paddle", "paddle band"):
         sc, xs, t, eta, snaps, _, wall = run(n, scheme, False, 36.0, (0.0, 20.0), (),
                                              disorder=(layer, PERTURB_DX))
         lines += [f"| {layer} " + _row(r) for r in windows(sc, xs, t, eta,
                                                             np.arange(4.0, 36.0 - W, W))]
-        lines.append(f"| {layer}: arrangement at 0 / 20 s | " + " | ".join(
+        arr.append(f"| {layer} | " + " | ".join(
             f"{nn0:.3f}, {l0:.2f} / {nn1:.3f}, {l1:.2f}"
-            for (nn0, l0), (nn1, l1) in zip(snaps[0.0], snaps[20.0])) + " | |")
-    return lines
+            for (nn0, l0), (nn1, l1) in zip(snaps[0.0], snaps[20.0])) + " |")
+    return lines + arr
 
 
 def part_irregular(n, scheme):
