@@ -202,14 +202,16 @@ def _wave_machine_scheme(scheme, paddle):
     return scheme_from(scheme, **defaults)
 
 
+# the spectral motions' second-order settings (wavegen.Spectral)
+_SPECTRAL_ORDER_KEYS = ("order", "second_order", "method", "n_evanescent")
 # wave settings each motion takes (solver.wavegen), beside period / stroke / ramp
 _WAVE_KEYS = {
     "sine": ("height",),
     "second_order": ("height", "method"),
-    "jonswap": ("hs", "tp", "gamma", "n_components", "f_range", "seed"),
-    "pierson_moskowitz": ("hs", "tp", "n_components", "f_range", "seed"),
+    "jonswap": ("hs", "tp", "gamma", "n_components", "f_range", "seed") + _SPECTRAL_ORDER_KEYS,
+    "pierson_moskowitz": ("hs", "tp", "n_components", "f_range", "seed") + _SPECTRAL_ORDER_KEYS,
     "focused": ("focus_amplitude", "tp", "focus_x", "focus_t", "gamma", "n_components",
-                "f_range", "spectrum"),
+                "f_range", "spectrum") + _SPECTRAL_ORDER_KEYS,
     "commanded": (),
     "absorb": (),
 }
@@ -226,14 +228,15 @@ def _wave_signal(motion, paddle, depth, period, stroke, ramp, start, wave, g):
         return wavegen.SecondOrder(H, period, paddle, depth, wave.get("method", "full"),
                                    ramp, start, g)
     if motion in ("jonswap", "pierson_moskowitz"):
-        kw = {k: wave[k] for k in ("hs", "n_components", "f_range", "seed") if k in wave}
+        kw = {k: wave[k] for k in ("hs", "n_components", "f_range", "seed") + _SPECTRAL_ORDER_KEYS
+              if k in wave}
         if motion == "jonswap" and "gamma" in wave:
             kw["gamma"] = wave["gamma"]
         return wavegen.irregular(paddle, depth, tp=wave.get("tp", period), spectrum=motion,
                                  ramp=ramp, start=start, g=g, **kw)
     if motion == "focused":
         kw = {k: wave[k] for k in ("focus_x", "focus_t", "gamma", "n_components", "f_range",
-                                   "spectrum") if k in wave}
+                                   "spectrum") + _SPECTRAL_ORDER_KEYS if k in wave}
         if "focus_amplitude" in wave:
             kw["amplitude"] = wave["focus_amplitude"]
         return wavegen.focused(paddle, depth, tp=wave.get("tp", period), ramp=ramp, start=start,
@@ -275,11 +278,13 @@ def wave_machine(dim=2, dx=None, depth=None, length=None, paddle="piston", perio
                          "full" = with the evanescent modes, Schaffer 1996, default;
                          "progressive" or "depth_mean" = Madsen 1971)
     ``"jonswap"``        irregular waves: ``hs`` m, ``tp`` s (default ``period``), ``gamma``,
-                         ``n_components``, ``f_range`` (Hz pair), ``seed``
+                         ``n_components``, ``f_range`` (Hz pair), ``seed``; ``order`` 2
+                         for second-order generation (``second_order`` "both" or "sum",
+                         ``method``, ``n_evanescent``; ``wavegen.Spectral``)
     ``"pierson_moskowitz"`` the same without ``gamma``
     ``"focused"``        a focused group: ``focus_amplitude`` m (linear crest), ``tp``,
                          ``focus_x`` m from the paddle, ``focus_t`` s, ``spectrum``,
-                         ``gamma``, ``n_components``, ``f_range``
+                         ``gamma``, ``n_components``, ``f_range``, ``order`` (as jonswap)
     ``"absorb"``         the paddle only absorbs (needs ``absorption``)
     ==================== ================================================================
 

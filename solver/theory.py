@@ -248,73 +248,6 @@ def _paddle_shape(paddle, depth):
 SECOND_ORDER_METHODS = ("full", "progressive", "depth_mean")
 
 
-def _second_order_solution(paddle, height, period, depth, g, method, n_evanescent):
-    """The second-order (superharmonic) wavemaker problem of docs/physics.md, "Second-order
-    generation", for the first-order motion X1 sin wt, X1 = (H/2) / (H/S): returns
-    (P, D0, k2, w): the progressive free wave at 2w that a paddle motion Im(A2 e^{2iwt})
-    radiates is D0 + P A2 (complex velocity-potential amplitudes of cosh k2(z + d)
-    e^{i(2wt - k2 x)}, m^2/s), so A2 = -D0 / P suppresses it.
-
-    The first-order field is the progressive mode plus ``n_evanescent`` evanescent ones
-    (``method="full"``, Schaffer 1996) or the progressive mode alone (``"progressive"``,
-    ``"depth_mean"``, as Madsen 1971). Each pair of first-order modes (j, l) forces a bound
-    potential cosh K(z + d) e^{-iKx}, K = k_j + k_l, through the free-surface condition
-    g phi2_z + phi2_tt = -(u1^2 + w1^2)_t - eta1 (g phi1_z + phi1_tt)_z at z = 0; the paddle
-    condition u2(0, z) = f dX2/dt - X1 f du1/dx + X1 f' w1 less the bound potentials' u is
-    projected on the free progressive mode (``"depth_mean"``: on a uniform profile)."""
-    import numpy as np
-    if method not in SECOND_ORDER_METHODS:
-        raise ValueError(f"method must be one of {SECOND_ORDER_METHODS}, got {method!r}")
-    if not (isinstance(n_evanescent, (int, np.integer)) and 1 <= n_evanescent <= 400):
-        raise ValueError(f"n_evanescent must be an integer in [1, 400], got {n_evanescent!r}")
-    from .wavemakers import get
-    w = 2 * math.pi / period
-    d = depth
-    k = wavenumber(period, d, g)
-    k2 = wavenumber(period / 2, d, g)
-    X1 = 0.5 * height / get(paddle).transfer(k * d)  # first-order amplitude at the SWL
-    Xh = -1j * X1                                    # X1 sin wt = Re(Xh e^{iwt})
-    f, fz = _paddle_shape(paddle, d)
-    kj = [complex(k)]
-    if method == "full":                             # k_j = -i mu_j: cos mu_j (z + d) e^{-mu_j x}
-        kj += [-1j * m for m in _evanescent_wavenumbers(period, d, n_evanescent, g)]
-    kj = np.array(kj)
-    # the evanescent modes oscillate up to n_evanescent times over the depth, their products
-    # twice as fast: enough Gauss points for the fastest
-    zq, wq = np.polynomial.legendre.leggauss(max(64, 8 * len(kj)))
-    z = 0.5 * d * (zq - 1.0)                         # -d .. 0
-    wq = 0.5 * d * wq
-    Z = np.cosh(np.outer(kj, z + d))
-    # first order, phi1 = Re sum_j c_j cosh k_j (z + d) e^{i(wt - k_j x)}: u1(0, z) = f dX1/dt
-    c = (1j * w * Xh * (Z * f(z)) @ wq) / (-1j * kj * ((Z * Z) @ wq))
-    ch, sh = np.cosh(kj * d), np.sinh(kj * d)
-    U, W = -1j * kj * c * ch, kj * c * sh            # u1, w1 at z = 0
-    N = -(1j * w / g) * c * ch                       # eta1
-    Q = c * g * kj ** 2 / ch                         # (g phi1_z + phi1_tt)_z at z = 0 (w^2 = g k tanh kd)
-    K = kj[:, None] + kj[None, :]
-    R = -1j * w * (U[:, None] * U[None, :] + W[:, None] * W[None, :]) - 0.5 * N[:, None] * Q[None, :]
-    dudx = (-(kj ** 2) * c) @ Z
-    w1 = (kj * c) @ np.sinh(np.outer(kj, z + d))
-    S = -0.5 * Xh * f(z) * dudx + 0.5 * Xh * fz(z) * w1    # all but f dX2/dt and the bound u
-    Y = np.cosh(k2 * (z + d)) if method != "depth_mean" else np.ones_like(z)
-    Y0 = np.cosh(k2 * (z + d))
-    # each pair's bound potential P cosh K(z + d) e^{-iKx}, P = R / (g K sinh Kd - 4 w^2 cosh Kd),
-    # has u = -i K P cosh K(z + d) at the paddle, projected in closed form (n^2 pairs). On the
-    # free mode the projection carries the same denominator, P <cosh K(z+d) cosh k2(z+d)> =
-    # R cosh k2d / (g (K^2 - k2^2)), which is used as such: an evanescent mode paired with
-    # itself is nearly resonant with a 2w evanescent one (the denominator ~1e-6 of 4 w^2)
-    Kf, Rf = K.ravel(), R.ravel()
-    if method == "depth_mean":
-        bound = Rf / (g * Kf * np.sinh(Kf * d) - 4 * w * w * np.cosh(Kf * d)) * np.sinh(Kf * d) / Kf
-    else:
-        bound = Rf * math.cosh(k2 * d) / (g * (Kf * Kf - k2 * k2))
-    # (-i k2) D <Y Y0> = <S Y> + 2 i w X2h <f Y>, X2h = -i A2 (Im(A2 e^{2iwt}) = Re(-i A2 e^{2iwt}))
-    norm = -1j * k2 * np.sum(wq * Y * Y0)
-    D0 = (np.sum(wq * S * Y) - np.sum(-1j * Kf * bound)) / norm
-    P2 = 2j * w * (-1j) * np.sum(wq * f(z) * Y) / norm
-    return complex(P2), complex(D0), k2, w
-
-
 def second_order_paddle(paddle, height, period, depth, method="full", n_evanescent=100, g=G):
     """Amplitude A2 (m at the still-water level) of the second-harmonic paddle motion that
     suppresses the free second harmonic of a regular wave of height ``height``: the paddle
@@ -336,8 +269,11 @@ def second_order_paddle(paddle, height, period, depth, method="full", n_evanesce
     the progressive first-order wave only (Madsen's forcing); ``"depth_mean"``: that forcing
     projected on a uniform profile (the depth-integrated flux), for a piston Madsen's (1971)
     closed form A2 = H^2/(32 d) (3 cosh kd / sinh^3 kd - 2/m1), m1 = H/S."""
-    P2, D0, _, _ = _second_order_solution(paddle, height, period, depth, g, method, n_evanescent)
-    a2 = -D0 / P2
+    from .wavemakers import get
+    x1 = 0.5 * height / get(paddle).transfer(wavenumber(period, depth, g) * depth)
+    T, _, _ = _pair_transfer(paddle, [1.0 / period], depth, "sum", method, n_evanescent, g)
+    # X1 sin wt = Re(-i X1 e^{iwt}), the self term 1/2 T (-i X1)^2, A2 = i X2h
+    a2 = -0.5j * T[0, 0] * x1 * x1
     return a2 if method == "full" else float(a2.real)
 
 
@@ -352,9 +288,196 @@ def free_second_harmonic_amplitude(paddle, height, period, depth, a2_paddle=0.0,
     ``a2_paddle = second_order_paddle(...)`` with the same method by construction."""
     # the free wave is the progressive mode's amplitude whatever the paddle's A2 was sized by
     forcing = "progressive" if method == "depth_mean" else method
-    P2, D0, k2, w = _second_order_solution(paddle, height, period, depth, g, forcing, n_evanescent)
-    # eta = -(1/g) phi_t at z = 0. No phase to take out: X1 sin wt drives the progressive mode
-    # with c0 = i w <f Z0> / (k <Z0^2>), <f Z0> > 0 for both paddles, so eta1 = Re(a e^{i(wt - kx)})
-    # with a > 0 and the bound harmonic, locked to eta1^2, has phase 0 at x = 0
-    F = -(2j * w / g) * (D0 + P2 * complex(a2_paddle)) * math.cosh(k2 * depth)
+    from .wavemakers import get
+    x1 = 0.5 * height / get(paddle).transfer(wavenumber(period, depth, g) * depth)
+    _, F, E = _pair_transfer(paddle, [1.0 / period], depth, "sum", forcing, n_evanescent, g)
+    # No phase to take out: X1 sin wt drives the progressive mode with c0 = i w <f Z0> /
+    # (k <Z0^2>), <f Z0> > 0 for both paddles, so eta1 = Re(a e^{i(wt - kx)}) with a > 0 and
+    # the bound harmonic, locked to eta1^2, has phase 0 at x = 0
+    xh, x2h = -1j * x1, -1j * complex(a2_paddle)
+    F = 0.5 * F[0, 0] * xh * xh + E[0, 0] * x2h
     return F if method == "full" else float(F.real)
+
+
+SECOND_ORDER_KINDS = ("sum", "difference")
+
+
+def _first_order_fields(paddle, frequencies, depth, g, method, n_evanescent):
+    """Per component (frequencies Hz) the first-order field a unit paddle motion
+    Re(e^{iwt}) at the SWL makes, phi1 = Re sum_j c_j cosh k_j (z + d) e^{i(wt - k_j x)}
+    (the progressive mode and, for ``method="full"``, ``n_evanescent`` evanescent ones,
+    k_j = -i mu_j), as a dict of arrays: w (N,), k and c (N, M), at z = 0 U = u1, W = w1,
+    N = eta1 and Q = (g phi1_z + phi1_tt)_z (N, M), on the quadrature grid ``z``, ``wq``
+    du1/dx and w1 at the paddle (N, nq), and the paddle's shape f, f' there."""
+    import numpy as np
+    f, fz = _paddle_shape(paddle, depth)
+    d = depth
+    n_modes = 1 + (n_evanescent if method == "full" else 0)
+    zq, wq = np.polynomial.legendre.leggauss(max(64, 8 * n_modes))
+    z = 0.5 * d * (zq - 1.0)                         # -d .. 0
+    wq = 0.5 * d * wq
+    fv, fzv = f(z), fz(z)
+    ws, ks, cs, dudx, w1 = [], [], [], [], []
+    for fr in np.asarray(frequencies, float):
+        period = 1.0 / fr
+        w = 2 * math.pi * fr
+        kj = [complex(wavenumber(period, d, g))]
+        if method == "full":
+            kj += [-1j * m for m in _evanescent_wavenumbers(period, d, n_evanescent, g)]
+        kj = np.array(kj)
+        Z = np.cosh(np.outer(kj, z + d))
+        c = (1j * w * (Z * fv) @ wq) / (-1j * kj * ((Z * Z) @ wq))      # u1(0, z) = f dX1/dt
+        ws.append(w)
+        ks.append(kj)
+        cs.append(c)
+        dudx.append((-(kj ** 2) * c) @ Z)
+        w1.append((kj * c) @ np.sinh(np.outer(kj, z + d)))
+    k, c = np.array(ks), np.array(cs)
+    ch, sh = np.cosh(k * d), np.sinh(k * d)
+    w = np.array(ws)
+    return dict(w=w, k=k, c=c, U=-1j * k * c * ch, W=k * c * sh, N=-(1j * w[:, None] / g) * c * ch,
+                Q=c * g * k ** 2 / ch, dudx=np.array(dudx), w1=np.array(w1), z=z, wq=wq,
+                f=fv, fz=fzv)
+
+
+def _pair_forcing(fo, a, difference, d, g):
+    """Component a of the first-order fields ``fo`` with every component b (b's complex
+    conjugate for the difference: frequency -w_b, wavenumbers -conj(k_b), so that the
+    difference is the same sum): the pairs with a positive frequency W = w_a +- w_b, as
+    (indices b, W, the free wavenumber k_W at W, the free-surface forcing R (nb, Ma, Mb) of
+    each mode pair (j, l) with wavenumber K = k_aj +- k_bl, K, b's fields), where
+    g phi2_z + phi2_tt = -(u1^2 + w1^2)_t - eta1 (g phi1_z + phi1_tt)_z at z = 0 has the
+    amplitude R for the pair's cross terms (twice a component's self term); None if no
+    pair has W > 0."""
+    import numpy as np
+    cb = np.conj if difference else (lambda v: v)
+    wb = -fo["w"] if difference else fo["w"]
+    Wf = fo["w"][a] + wb
+    ok = np.nonzero(Wf > 1e-9 * fo["w"][a])[0]
+    if len(ok) == 0:
+        return None
+    Wo = Wf[ok]
+    kw = np.array([wavenumber(2 * math.pi / x, d, g) for x in Wo])
+    fb = {key: cb(fo[key][ok]) for key in ("U", "W", "N", "Q", "dudx", "w1")}
+    kb = -np.conj(fo["k"][ok]) if difference else fo["k"][ok]
+    Ua, Wa, Na, Qa, ka = fo["U"][a], fo["W"][a], fo["N"][a], fo["Q"][a], fo["k"][a]
+    R = (-1j * Wo[:, None, None] * (Ua[None, :, None] * fb["U"][:, None, :]
+                                     + Wa[None, :, None] * fb["W"][:, None, :])
+         - 0.5 * (Na[None, :, None] * fb["Q"][:, None, :] + fb["N"][:, None, :] * Qa[None, :, None]))
+    K = ka[None, :, None] + kb[:, None, :]
+    return ok, Wo, kw, R, K, fb
+
+
+def second_order_transfer(paddle, frequencies, depth, kind="sum", method="full",
+                          n_evanescent=30, g=G):
+    """Second-order wavemaker transfer for every pair of linear components (docs/physics.md,
+    "Second-order generation"): for components whose paddle motions at the SWL are
+    X_a = Re(Xh_a e^{i w_a t}) (m), the paddle motion at w_a + w_b (``kind="sum"``) or
+    w_a - w_b (``"difference"``, w_a > w_b) that cancels the free wave their interaction
+    radiates is Re(T_ab Xh_a Xh_b e^{i(w_a + w_b)t}) (sum, a != b; 1/2 T_aa Xh_a^2 for a
+    component with itself) or Re(T_ab Xh_a conj(Xh_b) e^{i(w_a - w_b)t}) (difference).
+
+    The same problem as ``second_order_paddle``'s, for two frequencies: each pair of
+    first-order modes (j of a, l of b; b's complex conjugate for the difference) forces a
+    bound potential cosh K(z + d) e^{-iKx}, K = k_aj + k_bl, through the second-order free-
+    surface condition, and the paddle condition u2 = f dX2/dt - X1 f du1/dx + X1 f' w1 less
+    the bound potentials' u is projected on the free progressive mode at the pair's frequency
+    (Schaffer 1996's construction; ``method`` as in ``second_order_paddle``, with
+    ``n_evanescent`` modes for "full": 30 by default, as the N^2 pairs cost N^2 (1 + n)^2).
+
+    Returns (T, F) (N, N) complex: T as above (m per m^2; 0 where the pair has no frequency,
+    the difference of a component with itself or with a higher one), F the free wave's
+    elevation Re(F_ab Xh_a Xh_b e^{i(Wt - k_W x)}) (1/m) first-order generation radiates
+    (the same factor convention)."""
+    T, F, _ = _pair_transfer(paddle, frequencies, depth, kind, method, n_evanescent, g)
+    return T, F
+
+
+def _pair_transfer(paddle, frequencies, depth, kind, method, n_evanescent, g):
+    """``second_order_transfer``'s (T, F) and E (N, N): the free wave's elevation per unit
+    paddle motion at the pair's frequency (Re(E X2h e^{i(Wt - k_W x)}) for X2 = Re(X2h e^{iWt}))."""
+    import numpy as np
+    if kind not in SECOND_ORDER_KINDS:
+        raise ValueError(f"kind must be one of {SECOND_ORDER_KINDS}, got {kind!r}")
+    if method not in SECOND_ORDER_METHODS:
+        raise ValueError(f"method must be one of {SECOND_ORDER_METHODS}, got {method!r}")
+    if not (isinstance(n_evanescent, (int, np.integer)) and 1 <= n_evanescent <= 400):
+        raise ValueError(f"n_evanescent must be an integer in [1, 400], got {n_evanescent!r}")
+    fr = np.asarray(frequencies, float)
+    if not (fr.ndim == 1 and len(fr) >= 1 and np.all(np.isfinite(fr)) and np.all(fr > 0)):
+        raise ValueError("frequencies must be a 1-D array of finite values > 0 Hz")
+    d = depth
+    fo = _first_order_fields(paddle, fr, d, g, method, n_evanescent)
+    z, wq, fv, fzv = fo["z"], fo["wq"], fo["f"], fo["fz"]
+    n = len(fr)
+    T = np.zeros((n, n), complex)
+    F = np.zeros((n, n), complex)
+    E = np.zeros((n, n), complex)
+    for a in range(n):
+        pair = _pair_forcing(fo, a, kind == "difference", d, g)
+        if pair is None:
+            continue
+        ok, Wo, kw, R, K, fb = pair
+        Y0 = np.cosh(np.outer(kw, z + d))             # the free mode at each pair's frequency
+        if method == "depth_mean":
+            Y = np.ones_like(Y0)
+            bound = (R / (g * K * np.sinh(K * d) - (Wo ** 2)[:, None, None] * np.cosh(K * d))
+                     * np.sinh(K * d) / K)
+        else:
+            Y = Y0
+            # each pair's bound potential P cosh K(z + d) e^{-iKx}, P = R / (g K sinh Kd -
+            # W^2 cosh Kd), has u = -i K P cosh K(z + d) at the paddle; on the free mode the
+            # projection carries the same denominator, P <cosh K(z + d) cosh k_W(z + d)> =
+            # R cosh k_W d / (g (K^2 - k_W^2)), used as such: an evanescent mode paired with
+            # itself is nearly resonant with an evanescent one at W (the denominator ~1e-6
+            # of W^2)
+            bound = R * np.cosh(kw * d)[:, None, None] / (g * (K * K - (kw ** 2)[:, None, None]))
+        # the paddle condition's products of the two components' motions and fields (unit
+        # motions: all but f dX2/dt and the bound potentials' u)
+        S = (-0.5 * fv * (fb["dudx"] + fo["dudx"][a]) + 0.5 * fzv * (fb["w1"] + fo["w1"][a]))
+        norm = -1j * kw * ((Y * Y0) @ wq)
+        D0 = ((S * Y) @ wq - np.sum(-1j * K * bound, axis=(1, 2))) / norm
+        P = 1j * Wo * ((fv * Y) @ wq) / norm
+        T[a, ok] = -D0 / P
+        # eta = -(1/g) phi_t at z = 0
+        F[a, ok] = -(1j * Wo / g) * D0 * np.cosh(kw * d)
+        E[a, ok] = -(1j * Wo / g) * P * np.cosh(kw * d)
+    return T, F, E
+
+
+def second_order_bound_elevation(frequencies, depth, kind="sum", g=G):
+    """The bound second-order elevation of every pair of progressive linear components of
+    amplitudes a_a, a_b (eta_a = a_a cos(w_a t - k_a x + phi_a)): eta2 = a_a a_b L_ab
+    cos((w_a + w_b) t - (k_a + k_b) x + phi_a + phi_b) (``kind="sum"``, a != b; 1/2 L_aa
+    a_a^2 for a component with itself: Stokes' second harmonic) or a_a a_b L_ab
+    cos((w_a - w_b) t - (k_a - k_b) x + phi_a - phi_b) (``"difference"``, w_a > w_b; in the
+    narrow-band limit Longuet-Higgins & Stewart's set-down under the group). Returns L
+    (N, N, 1/m; 0 where the pair has no frequency), from the same free-surface forcing as
+    ``second_order_transfer``: eta2 = -(1/g)(phi2_t + |grad phi1|^2 / 2 + eta1 phi1_tz)
+    at z = 0, phi2 the bound potential R cosh K(z + d) / (g K sinh Kd - W^2 cosh Kd)."""
+    import numpy as np
+    if kind not in SECOND_ORDER_KINDS:
+        raise ValueError(f"kind must be one of {SECOND_ORDER_KINDS}, got {kind!r}")
+    fr = np.asarray(frequencies, float)
+    if not (fr.ndim == 1 and len(fr) >= 1 and np.all(np.isfinite(fr)) and np.all(fr > 0)):
+        raise ValueError("frequencies must be a 1-D array of finite values > 0 Hz")
+    d = depth
+    fo = _first_order_fields("piston", fr, d, g, "progressive", 1)
+    n = len(fr)
+    L = np.zeros((n, n))
+    for a in range(n):
+        pair = _pair_forcing(fo, a, kind == "difference", d, g)
+        if pair is None:
+            continue
+        ok, Wo, _, R, K, fb = pair
+        R, K = R[:, 0, 0], K[:, 0, 0]
+        P = R / (g * K * np.sinh(K * d) - Wo ** 2 * np.cosh(K * d))
+        wa = fo["w"][a]
+        wb = -fo["w"][ok] if kind == "difference" else fo["w"][ok]
+        Ua, Wa, Na = fo["U"][a, 0], fo["W"][a, 0], fo["N"][a, 0]
+        Ub, Wb, Nb = fb["U"][:, 0], fb["W"][:, 0], fb["N"][:, 0]
+        eta2 = -(1.0 / g) * (1j * Wo * P * np.cosh(K * d) + 0.5 * (Ua * Ub + Wa * Wb)
+                             + 0.5j * (wb * Na * Wb + wa * Nb * Wa))
+        # per unit first-order amplitude: eta1 = Re(N e^{i(wt - kx)}) for each component
+        L[a, ok] = np.real(eta2 / (Na * Nb))
+    return L

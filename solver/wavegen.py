@@ -84,12 +84,24 @@ class PaddleSignal(Motion):
         pass
 
 
+SPECTRAL_ORDERS = (1, 2)
+SECOND_ORDER_PARTS = ("sum", "both")
+
+
 @dataclass
 class Spectral(PaddleSignal):
     """A sum of linear wave components: elevation eta_i = a_i cos(w_i t + phi_i) at the paddle
     (the far-field wave, x = 0), made by the displacement X_i = (a_i / m_i) sin(w_i t + phi_i),
     m_i = H/S of the wavemaker at k_i d (Biesel). ``frequencies`` Hz, ``amplitudes`` m (wave
-    amplitudes, not strokes), ``phases`` rad. Build it with ``irregular`` or ``focused``."""
+    amplitudes, not strokes), ``phases`` rad. Build it with ``irregular`` or ``focused``.
+
+    ``order=2`` adds the second-order paddle motion of every pair of components
+    (``theory.second_order_transfer``; Schaffer 1996, with ``n_evanescent`` first-order
+    evanescent modes for ``method="full"``): the superharmonic (w_a + w_b) part that cancels
+    the spurious free waves at the sum frequencies and, with ``second_order="both"`` (the
+    default), the subharmonic (w_a - w_b) part that cancels the spurious free long waves
+    (``"sum"``: the superharmonics only). It ramps in with the ramp squared. The linear
+    target (``eta_target``, ``eta``) is unchanged: the bound waves ride on it."""
     frequencies: np.ndarray
     amplitudes: np.ndarray
     phases: np.ndarray
@@ -99,6 +111,10 @@ class Spectral(PaddleSignal):
     start: float = 0.0
     g: float = theory.G
     meta: dict = field(default_factory=dict, repr=False)
+    order: int = 1
+    second_order: str = None
+    method: str = "full"
+    n_evanescent: int = 30
 
     def __post_init__(self):
         f = np.asarray(self.frequencies, float)
@@ -110,16 +126,74 @@ class Spectral(PaddleSignal):
             raise ValueError("frequencies must be finite and > 0 Hz")
         if not (np.all(np.isfinite(a)) and np.all(a >= 0) and np.all(np.isfinite(ph))):
             raise ValueError("amplitudes must be finite and >= 0 m, phases finite")
+        check_choice("order", self.order, SPECTRAL_ORDERS)
+        if self.order == 1:
+            for name, val, default in (("second_order", self.second_order, None),
+                                       ("method", self.method, "full"),
+                                       ("n_evanescent", self.n_evanescent, 30)):
+                if val != default:
+                    raise ValueError(f"{name}={val!r} needs order=2 (got order=1: first-order "
+                                     "generation has no second-order part)")
+        else:
+            self.second_order = "both" if self.second_order is None else self.second_order
+            check_choice("second_order", self.second_order, SECOND_ORDER_PARTS)
+            check_choice("method", self.method, theory.SECOND_ORDER_METHODS)
+            check_int("n_evanescent", self.n_evanescent, 1, 400)
         wm = wavemakers.get(self.paddle)
         self.frequencies, self.amplitudes, self.phases = f, a, ph
         self.omega = 2 * math.pi * f
         kd = np.array([theory.wavenumber(1.0 / fi, self.depth, self.g) * self.depth for fi in f])
         self.k = kd / self.depth
         self.x_amp = a / np.array([wm.transfer(q) for q in kd])
+        self._transfer = None
+        self.omega2, self.x2 = np.zeros(0), np.zeros(0, complex)
+        if self.order == 2:
+            kinds = ("sum", "difference") if self.second_order == "both" else ("sum",)
+            self._transfer = {kind: theory.second_order_transfer(
+                self.paddle, f, self.depth, kind, self.method, self.n_evanescent, self.g)[0]
+                for kind in kinds}
+            self._second_order_terms()
         df = np.min(np.diff(np.sort(f))) if len(f) > 1 else f[0]
         span = min(1.0 / df, 600.0) + self.ramp + self.start     # one repeat (or 10 min)
-        self._dt = 1.0 / (40 * np.max(f))
+        f_top = np.max(f) * (2 if self.order == 2 else 1)
+        self._dt = 1.0 / (40 * f_top)
         self._setup(self.paddle, self.depth, self.ramp, self.start, span)
+
+    def _second_order_terms(self):
+        """The second-order paddle motion X2(t) = Re sum_m x2_m e^{i omega2_m t} from the
+        transfer matrices and the current phases, the pairs of one frequency merged."""
+        xh = -1j * self.x_amp * np.exp(1j * self.phases)     # X_i = Re(xh_i e^{i w_i t})
+        w = self.omega
+        W = [(w[:, None] + w[None, :]).ravel()]
+        C = [(0.5 * self._transfer["sum"] * np.outer(xh, xh)).ravel()]
+        if "difference" in self._transfer:
+            W.append((w[:, None] - w[None, :]).ravel())
+            C.append((self._transfer["difference"] * np.outer(xh, np.conj(xh))).ravel())
+        W, C = np.concatenate(W), np.concatenate(C)
+        keep = W > 0                                          # the transfer is 0 elsewhere
+        W, C = W[keep], C[keep]
+        key = np.round(W / (1e-9 * w.max())).astype(np.int64)
+        uniq, inv = np.unique(key, return_inverse=True)
+        self.x2 = np.zeros(len(uniq), complex)
+        np.add.at(self.x2, inv, C)
+        self.omega2 = np.zeros(len(uniq))
+        np.maximum.at(self.omega2, inv, W)
+
+    def _x2(self, t):
+        """X2 and its two time derivatives at times t (array), no ramp."""
+        x, v, a = np.zeros(len(t)), np.zeros(len(t)), np.zeros(len(t))
+        if len(self.omega2) == 0:
+            return x, v, a
+        chunk = max(1, 2_000_000 // len(self.omega2))
+        c, s, w = self.x2.real, self.x2.imag, self.omega2
+        for k in range(0, len(t), chunk):
+            arg = np.outer(t[k:k + chunk], w)
+            co, si = np.cos(arg), np.sin(arg)
+            # Re(x2 e^{iwt}) = Re(x2) cos wt - Im(x2) sin wt
+            x[k:k + chunk] = co @ c - si @ s
+            v[k:k + chunk] = -(si @ (c * w)) - co @ (s * w)
+            a[k:k + chunk] = -(co @ (c * w * w)) + si @ (s * w * w)
+        return x, v, a
 
     def _sample_dt(self):
         return self._dt
@@ -133,8 +207,12 @@ class Spectral(PaddleSignal):
             x[k:k + chunk] = np.sin(arg) @ self.x_amp
             v[k:k + chunk] = np.cos(arg) @ (self.x_amp * self.omega)
         r = np.array([smooth_ramp(ti, self.ramp)[:2] for ti in t])
+        X, V = r[:, 0] * x, r[:, 0] * v + r[:, 1] * x
+        if self.order == 2:
+            x2, v2, _ = self._x2(t)
+            X, V = X + r[:, 0] ** 2 * x2, V + r[:, 0] ** 2 * v2 + 2 * r[:, 0] * r[:, 1] * x2
         on = t > 0
-        return np.where(on, r[:, 0] * x, 0.0), np.where(on, r[:, 0] * v + r[:, 1] * x, 0.0)
+        return np.where(on, X, 0.0), np.where(on, V, 0.0)
 
     def swl(self, t):
         t = t - self.start
@@ -146,7 +224,13 @@ class Spectral(PaddleSignal):
         v = float(c @ (self.x_amp * self.omega))
         a = -float(s @ (self.x_amp * self.omega ** 2))
         r, dr, ddr = smooth_ramp(t, self.ramp)
-        return r * x, r * v + dr * x, r * a + 2 * dr * v + ddr * x
+        X, V, A = r * x, r * v + dr * x, r * a + 2 * dr * v + ddr * x
+        if self.order == 2:
+            x2, v2, a2 = (float(q[0]) for q in self._x2(np.array([t])))
+            r2, dr2, ddr2 = r * r, 2 * r * dr, 2 * (dr * dr + r * ddr)
+            X, V, A = (X + r2 * x2, V + r2 * v2 + dr2 * x2,
+                       A + r2 * a2 + 2 * dr2 * v2 + ddr2 * x2)
+        return X, V, A
 
     def eta_target(self, t):
         t = t - self.start
@@ -176,12 +260,16 @@ class Spectral(PaddleSignal):
         old = self.phases
         for _ in range(tries):
             self.phases = rng.uniform(0.0, 2 * math.pi, len(self.frequencies))
+            if self.order == 2:
+                self._second_order_terms()
             xmax, vmax = _swl_bounds(self, self.start + duration, self._dt)
             wm = self.wavemaker
             if (abs(wm.from_swl(xmax, 0.0, 0.0, self.depth)[0]) <= self._max_offset
                     and vmax / wm.lever(self.depth) <= self._max_speed):
                 return self.phases
         self.phases = old
+        if self.order == 2:
+            self._second_order_terms()
         raise ValueError(f"no phases within the paddle's bounds in {tries} draws")
 
     @property
@@ -217,12 +305,15 @@ def _components(spectrum, hs, tp, gamma, n_components, f_range, depth):
 
 
 def irregular(paddle="piston", depth=0.3, hs=0.03, tp=1.0, spectrum="jonswap", gamma=None,
-              n_components=200, f_range=None, seed=0, ramp=None, start=0.0, g=theory.G):
+              n_components=200, f_range=None, seed=0, ramp=None, start=0.0, g=theory.G,
+              order=1, second_order=None, method="full", n_evanescent=30):
     """Irregular waves from a spectrum: ``n_components`` equal bands over ``f_range`` Hz
     (default 0.5 / tp to 3 / tp), amplitudes a_i = sqrt(2 S(f_i) df) scaled so that the
     components' Hm0 is exactly ``hs`` (m), phases uniform random from ``seed``. The signal
     repeats after 1/df s (df = band width): 200 components over 2.5/tp repeat after 80 tp.
-    ``ramp`` default: one peak period."""
+    ``ramp`` default: one peak period. ``order=2`` generates to second order (``Spectral``:
+    ``second_order`` "both" (default) or "sum", ``method``, ``n_evanescent``; the transfer
+    of 200 components' 40,000 pairs takes ~5 s)."""
     f, S, df = _components(spectrum, hs, tp, gamma, n_components, f_range, depth)
     a = np.sqrt(2 * S * df)
     a *= hs / (4 * math.sqrt(0.5 * float(np.sum(a * a))))
@@ -232,18 +323,20 @@ def irregular(paddle="piston", depth=0.3, hs=0.03, tp=1.0, spectrum="jonswap", g
                     meta=dict(kind="irregular", spectrum=spectrum, hs=hs, tp=tp,
                               gamma=(3.3 if gamma is None else gamma) if spectrum == "jonswap"
                               else 1.0, seed=seed,
-                              n_components=n_components, repeat_s=1.0 / df))
+                              n_components=n_components, repeat_s=1.0 / df),
+                    order=order, second_order=second_order, method=method,
+                    n_evanescent=n_evanescent)
 
 
 def focused(paddle="piston", depth=0.3, amplitude=0.03, tp=1.0, focus_x=2.0, focus_t=10.0,
             spectrum="jonswap", gamma=None, n_components=100, f_range=None, ramp=None,
-            start=0.0, g=theory.G):
+            start=0.0, g=theory.G, order=1, second_order=None, method="full", n_evanescent=30):
     """A focused wave group (linear NewWave, Tromans et al. 1991): the components of a
     spectrum with amplitudes a_i = amplitude S(f_i) / sum S (so they sum to the linear crest
     ``amplitude`` m) and phases that put every crest at ``focus_x`` m from the paddle at
     ``focus_t`` s: eta(x, t) = sum a_i cos(k_i (x - x_f) - w_i (t - t_f)). ``focus_t`` must
     leave the group time to form: at least focus_x over the group speed of the shortest
-    component plus the ramp."""
+    component plus the ramp. ``order=2`` adds the second-order paddle motion (``Spectral``)."""
     f, S, df = _components(spectrum, 0.1 * depth, tp, gamma, n_components, f_range, depth)
     check_range("amplitude", amplitude, 0, 0.5 * depth, lo_open=True)
     check_range("focus_x", focus_x, 0, lo_open=True)
@@ -260,7 +353,9 @@ def focused(paddle="piston", depth=0.3, amplitude=0.03, tp=1.0, focus_x=2.0, foc
     phases = np.mod(k * focus_x - w * (focus_t - start), 2 * math.pi)
     return Spectral(f, a, phases, paddle, depth, ramp, start, g,
                     meta=dict(kind="focused", spectrum=spectrum, amplitude=amplitude, tp=tp,
-                              focus_x=focus_x, focus_t=focus_t, n_components=n_components))
+                              focus_x=focus_x, focus_t=focus_t, n_components=n_components),
+                    order=order, second_order=second_order, method=method,
+                    n_evanescent=n_evanescent)
 
 
 @dataclass

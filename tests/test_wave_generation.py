@@ -76,6 +76,46 @@ def test_flap_second_order_with_the_evanescent_modes():
     assert second["free"] < 0.7 * first["free"]
 
 
+def test_bichromatic_second_order_suppresses_the_free_sum_wave():
+    """Two components (0.6 and 0.75 Hz, 15 mm each; kd 0.68 and 0.93): with first-order
+    generation the free wave at the sum frequency (split from the bound one along a beat
+    length of gauges) has 0.79 of the pair theory's size (``theory.second_order_transfer``,
+    scaled by the components' measured amplitudes) and -8 degrees of its phase at d/10 (1.08
+    and +13 at d/20), the bound wave 1.03 of its theory's (``second_order_bound_elevation``);
+    the pairs' superharmonic paddle motion removes 74 % of the free wave (79 % at d/20; a
+    flap 68 % at d/10, benchmarks/second_order.py). Bounds with room for the regular case's
+    scatter (+-2-4 %, test above)."""
+    kw = dict(dx=0.03, scheme=FAST)
+    first = validation.second_order_bichromatic(second_order=False, **kw)
+    second = validation.second_order_bichromatic(second_order=True, **kw)
+    scale = first["first"][0] * first["first"][1] / first["amplitude"] ** 2
+    F = scale * first["free_theory_complex"]
+    assert 0.55 < first["free"] / abs(F) < 1.2
+    assert abs(math.degrees(np.angle(first["free_complex"] / F))) < 30
+    assert first["bound"] == pytest.approx(first["bound_theory"], rel=0.15)
+    assert second["free"] < 0.35 * first["free"]
+    assert second["bound"] == pytest.approx(first["bound"], rel=0.1)
+
+
+def test_bichromatic_second_order_suppresses_the_free_difference_wave():
+    """The subharmonic: 0.8 and 1.2 Hz (20 and 15 mm), the wave at f2 - f1 = 0.4 Hz (4.2 m
+    long) over half its 5.1 m beat from 3 d. With first-order generation SPH's free wave there
+    has the pair theory's phase (+7 degrees) and 1.5 times its size at d/10 (the bound wave
+    too: 1.49 against 1.0 mm scaled by the components' mean measured amplitudes, the second
+    losing a quarter of its own over the array; benchmarks/second_order_pairs.py); the
+    subharmonic paddle motion (``second_order="both"``) removes 88 % of it. Bounds with room
+    for scatter."""
+    kw = dict(dx=0.03, scheme=FAST, f1=0.8, f2=1.2, amplitude=0.02, amplitude2=0.015,
+              kind="difference", span_beats=0.5, n_groups=4)
+    first = validation.second_order_bichromatic(second_order=False, **kw)
+    second = validation.second_order_bichromatic(second_order=True, **kw)
+    scale = first["first"][0] * first["first"][1] / (first["amplitude"] * first["amplitude2"])
+    F = scale * first["free_theory_complex"]
+    assert 0.7 < first["free"] / abs(F) < 2.2
+    assert abs(math.degrees(np.angle(first["free_complex"] / F))) < 30
+    assert second["free"] < 0.4 * first["free"]
+
+
 def test_irregular_sea_keeps_its_peak_period_and_spectrum():
     """JONSWAP (Hs 0.04 m, Tp 1 s, gamma 3.3) over 100 peak periods, gauge at 3 depths.
     Tp (S^4-weighted peak) within 5 % (measured -1.0 %). Hm0 at d/10 is 11.9 % low (-9.0 % at

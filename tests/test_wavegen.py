@@ -141,6 +141,96 @@ def test_stokes_bound_amplitude_deep_water():
     assert theory.stokes2_bound_amplitude(a, T, d) == pytest.approx(0.5 * k * a * a, rel=1e-3)
 
 
+# ------------------------------------------------------------------ second order, pairs
+@pytest.mark.parametrize("period", [0.8, 1.5, 3.0])
+def test_pair_forcing_gives_stokes_second_harmonic(period):
+    """The pairs' free-surface forcing and bound potential, a component with itself: the
+    bound elevation 1/2 L_aa a^2 is Stokes' second harmonic (Dean & Dalrymple 1991)."""
+    d, a = 0.3, 0.01
+    L = theory.second_order_bound_elevation([1.0 / period], d, "sum")
+    assert 0.5 * L[0, 0] * a * a == pytest.approx(theory.stokes2_bound_amplitude(a, period, d),
+                                                  rel=1e-9)
+
+
+@pytest.mark.parametrize("f0", [0.5, 0.8, 1.2])
+def test_pair_forcing_gives_the_set_down_under_a_group(f0):
+    """The difference-frequency forcing (b's complex conjugate) and bound potential in the
+    narrow-band limit: the long wave bound to a group, Longuet-Higgins & Stewart's (1962)
+    -S_xx / (rho (g d - cg^2)), S_xx = rho g a1 a2 (2n - 1/2) for the pair's cross term
+    (within 2e-5 at df = f0 / 400, computed; 0.1-1.1 % at f0 / 16: the finite bandwidth's
+    own change, larger in deeper water)."""
+    d, g = 0.3, theory.G
+    k = theory.wavenumber(1.0 / f0, d)
+    kd = k * d
+    n = 0.5 * (1 + 2 * kd / math.sinh(2 * kd))
+    cg = theory.group_velocity(1.0 / f0, d)
+    lhs = -g * (2 * n - 0.5) / (g * d - cg * cg)
+    for df, tol in ((f0 / 400, 1e-4), (f0 / 16, 2e-2)):
+        L = theory.second_order_bound_elevation([f0 - df / 2, f0 + df / 2], d, "difference")
+        assert L[1, 0] == pytest.approx(lhs, rel=tol)
+        assert L[0, 1] == 0.0 and L[0, 0] == 0.0       # no pair with w_a <= w_b
+    # and the sum of two nearly equal components is twice the self term's bound wave
+    L = theory.second_order_bound_elevation([f0, f0 * 1.001], d, "sum")
+    assert L[0, 1] == pytest.approx(L[0, 0], rel=1e-2)
+
+
+def test_pair_transfer_is_symmetric_and_continuous():
+    """The sum-frequency transfer is symmetric in the pair and tends to the self term as the
+    frequencies meet (the cross term is twice the self term's, so T_ab -> T_aa); the
+    difference transfer of a pair (a, b) and of (b, a) are complex conjugates in effect (only
+    w_a > w_b is kept), and grows as 1 / (w_a - w_b): a long wave's displacement for a
+    finite flux."""
+    d = 0.3
+    for paddle in ("piston", "flap"):
+        T, F = theory.second_order_transfer(paddle, [0.6, 0.75, 0.9], d, "sum")
+        assert np.allclose(T, T.T, rtol=1e-12, atol=0)
+        T2, _ = theory.second_order_transfer(paddle, [0.6, 0.6 * 1.0005], d, "sum")
+        assert abs(T2[0, 1] / T2[0, 0] - 1) < 5e-3
+        D, _ = theory.second_order_transfer(paddle, [0.6, 0.6 + 0.02, 0.6 + 0.04], d,
+                                            "difference")
+        assert D[0, 1] == 0 and D[1, 1] == 0 and D[1, 0] != 0
+        assert abs(D[2, 0]) / abs(D[1, 0]) == pytest.approx(0.5, rel=0.1)
+    with pytest.raises(ValueError, match="kind"):
+        theory.second_order_transfer("piston", [0.6], d, "super")
+
+
+def test_spectral_second_order_of_one_component_is_second_order_regular():
+    """One component generated to second order (superharmonics) is the regular
+    ``SecondOrder`` signal (30 against its 100 evanescent modes: within 0.5 %), phase and
+    ramp included; the first order is untouched."""
+    H, T, d = 0.04, 1.5, 0.3
+    reg = wavegen.SecondOrder(H, T, depth=d)
+    one = wavegen.Spectral(np.array([1.0 / T]), np.array([H / 2]), np.zeros(1), depth=d,
+                           ramp=T, order=2, second_order="sum")
+    lin = wavegen.Spectral(np.array([1.0 / T]), np.array([H / 2]), np.zeros(1), depth=d, ramp=T)
+    for t in (0.4, 1.1, 3.3, 7.9):
+        x2_reg = reg.swl(t)[0] - lin.swl(t)[0]
+        x2_one = one.swl(t)[0] - lin.swl(t)[0]
+        assert x2_one == pytest.approx(x2_reg, rel=5e-3, abs=5e-3 * abs(reg.x2))
+    assert one.eta_target(2.0) == lin.eta_target(2.0)
+
+
+def test_spectral_second_order_bookkeeping():
+    """Second-order irregular signals: consistent in time, the subharmonic part included by
+    default, recomputed with new phases; settings that need order 2 refuse order 1."""
+    both = wavegen.irregular(hs=0.03, tp=1.0, n_components=40, order=2)
+    summ = wavegen.irregular(hs=0.03, tp=1.0, n_components=40, order=2, second_order="sum")
+    assert both.second_order == "both" and np.min(both.omega2) < np.min(summ.omega2)
+    _fd_check(both, [0.3, 0.77, 5.13])
+    redrawn = wavegen.irregular(hs=0.03, tp=1.0, n_components=40, order=2)
+    phases = redrawn.redraw_phases(np.random.default_rng(3), 20.0)
+    fresh = wavegen.Spectral(redrawn.frequencies, redrawn.amplitudes, phases, ramp=1.0,
+                             order=2)
+    for t in (2.2, 9.7):
+        assert redrawn.swl(t) == pytest.approx(fresh.swl(t), rel=1e-10, abs=1e-14)
+    with pytest.raises(ValueError, match="method.*order=2"):
+        wavegen.irregular(method="progressive")
+    with pytest.raises(ValueError, match="second_order"):
+        wavegen.irregular(order=2, second_order="difference")
+    with pytest.raises(ValueError, match="order"):
+        wavegen.focused(order=3)
+
+
 # ------------------------------------------------------------------ signals
 def _fd_check(sig, ts, eps=1e-5):
     """velocity and acceleration of ``sig.swl`` against central differences of its offset."""
@@ -228,6 +318,7 @@ def test_wave_machine_rejects_bad_wave_settings(kw, match):
 
 def test_cli_runs_each_motion(tmp_path, capsys):
     for sets in (["motion=jonswap", "hs=0.02", "tp=0.9"], ["motion=second_order", "height=0.03"],
+                 ["motion=jonswap", "hs=0.02", "tp=0.9", "n_components=40", "order=2"],
                  ["motion=focused", "focus_amplitude=0.02", "focus_x=1.0", "focus_t=6.0"],
                  ["motion=sine", "absorption=true"]):
         args = ["run", "wave_machine", "--dx", "0.05", "--duration", "0.3", "--no-video",
