@@ -27,6 +27,15 @@ open flume and one of absorbing zone) read 0.974 of Biesel's height in its first
   3 dx): which layer's disorder gives the first
   windows the late deficit, and where (at 1 d or between 1 d and 3 d).
 
+* **reset** (``--parts reset``, not in the default): the gated run to the end of its pause,
+  then from that one state the second train with a region put back to the settled start
+  arrangement (positions and pressures of the start's particles in it; velocities zeroed):
+  nothing (the gated run's own), the paddle's band (within 3 dx), the near field to 1 d, the
+  flume to 4 d, the whole tank. If resetting a region brings back the first train's heights,
+  the medium's memory is there. **reset_rows** (``--parts reset_rows``): the same with the
+  surface rows (the top 2.5 dx) to 4 d, the rows below them to 4 d, 1 d to 4 d, and the
+  whole tank again.
+
 * **irregular** (``--parts irregular``, not in the default): the JONSWAP sea of
   ``validation.irregular_generation`` under the same scheme, its Hm0 and band ratios.
 
@@ -211,7 +220,44 @@ def windows(sc, xs, t, eta, starts):
     return rows
 
 
-PARTS = ("plain", "gated", "arrangement", "irregular")
+# (label, x_lo, x_hi in m or "band" = 3 dx, rows: "all", "surface" = the top 2.5 dx, "below" =
+# deeper than 2.5 dx)
+RESETS = {"regions": (("nothing", 0.0, 0.0, "all"), ("paddle band (3 dx)", 0.0, "band", "all"),
+                      ("to 1 d", 0.0, DEPTH, "all"), ("to 4 d", 0.0, 4 * DEPTH, "all"),
+                      ("whole tank", 0.0, math.inf, "all")),
+          "rows": (("surface rows to 4 d", 0.0, 4 * DEPTH, "surface"),
+                   ("below the surface rows to 4 d", 0.0, 4 * DEPTH, "below"),
+                   ("1 d to 4 d", DEPTH, 4 * DEPTH, "all"),
+                   ("whole tank (again)", 0.0, math.inf, "all"))}
+RESET_ROWS = 2.5                         # the surface rows' depth (dx), as LAYERS' first
+
+
+def reset_region(sim, x_start, p_start, x_lo, x_hi, rows, dx):
+    """Put the particles now in a region (x_lo <= x < x_hi; ``rows`` "all", "surface" = within
+    RESET_ROWS dx of the top, or "below" it) back on the settled start's positions (and
+    pressures) of the start's particles in the same region, velocities zeroed. Where the
+    counts differ (a few, across the boundaries) the ones nearest x_hi are left as they are."""
+    st = sim.state
+
+    def sel(x):
+        m = (x[:, 0] >= x_lo) & (x[:, 0] < x_hi)
+        if rows != "all":
+            surf = x[:, 1] > x[:, 1].max() - RESET_ROWS * dx
+            m &= surf if rows == "surface" else ~surf
+        return np.nonzero(m)[0]
+    now, then = sel(st.x), sel(x_start)
+    diff = len(now) - len(then)
+    m = min(len(now), len(then))
+    now = now[np.argsort(st.x[now, 0], kind="stable")][:m]
+    then = then[np.argsort(x_start[then, 0], kind="stable")][:m]
+    x, p, v = st.x.copy(), st.p.copy(), st.v.copy()
+    x[now], p[now], v[now] = x_start[then], p_start[then], 0.0
+    sim.set_velocity(v)
+    sim.set_fluid(x, p)
+    return diff
+
+
+PARTS = ("plain", "gated", "arrangement", "reset", "reset_rows", "irregular")
 HDR = ("| window from (s) | H(1 d) / Biesel | H(3 d) / Biesel | loss per wavelength, 1-3 d "
        "| incident H (2-4 d) / Biesel | Kr | mean level at 1 d / 3 d (mm) |")
 FMT = "| %.1f | %.3f | %.3f | %.2f %% | %.3f | %.3f | %.2f / %.2f |"
@@ -274,6 +320,37 @@ def part_arrangement(n, scheme):
     return lines + arr
 
 
+def part_reset(n, scheme, which="regions"):
+    """The gated run's second train from one state at the pause's end, with a region reset."""
+    sc = tank(n, scheme, gated=True)
+    xs = np.arange(DEPTH, XG + 1.3 + 1e-9, 0.075)
+    sim, _, _ = validation._start(sc)
+    st0 = sim.state
+    x_start, p_start = st0.x.copy(), st0.p.copy()
+    t_wall = time.time()
+    sim.advance(ON - 0.5 - sim.time)             # the paddle is at rest from OFF + 2 T
+    snap = sim.snapshot()
+    wall0 = time.time() - t_wall
+    dt_s = T / 40
+    lines = [f"## The second train with a region reset to the settled start at {ON - 0.5:g} s "
+             f"(first train and pause {wall0:.0f} s wall)", "",
+             "| region reset (count difference) " + HDR, "|---|---|---|---|---|---|---|---|"]
+    for label, x_lo, x_hi, rows in RESETS[which]:
+        sim.restore(snap)
+        x_hi = 3 * sc.dx if x_hi == "band" else x_hi
+        diff = reset_region(sim, x_start, p_start, x_lo, x_hi, rows, sc.dx) if x_hi > x_lo else 0
+        g = GaugeArray(xs)
+        g.record(sim)
+        t_first = sim.time
+        steps = int(round((80.0 - t_first) / dt_s))
+        for s in range(1, steps + 1):
+            sim.advance(t_first + s * dt_s - sim.time)
+            g.record(sim)
+        lines += [f"| {label} ({diff:+d}) " + _row(r) for r in
+                  windows(sc, xs, g.t, g.eta, np.arange(ON + 4.0, 80.0 - W, W))]
+    return lines
+
+
 def part_irregular(n, scheme):
     """The irregular sea of ``validation.irregular_generation`` with the same scheme."""
     from solver.validation import IRREGULAR_BANDS
@@ -303,6 +380,7 @@ def main(argv=None):
              f"{a.d_over_dx} --scheme '{a.scheme}' --parts {' '.join(a.parts)}`; scheme "
              f"{scheme}"]
     parts = {"plain": part_plain, "gated": part_gated, "arrangement": part_arrangement,
+             "reset": part_reset, "reset_rows": lambda n, s: part_reset(n, s, "rows"),
              "irregular": part_irregular}
     for part in a.parts:
         new = [""] + parts[part](a.d_over_dx, scheme)
