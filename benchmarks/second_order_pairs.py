@@ -135,14 +135,19 @@ def main(argv=None):
     a = p.parse_args(argv)
     lines = [f"# {a.name}", "", "`python benchmarks/second_order_pairs.py --d-over-dx "
              + " ".join(map(str, a.d_over_dx)) + " --paddles " + " ".join(a.paddles)
-             + (" --irregular" if a.irregular else "") + "`", "",
-             "## Bichromatic: the free sum-frequency wave", ""]
+             + " --kinds " + " ".join(a.kinds) + (" --irregular" if a.irregular else "")
+             + (f" --name {a.name}" if a.name != "second_order_pairs" else "") + "`", ""]
+    if a.kinds:
+        lines += ["## Bichromatic: the free wave at the sum or difference frequency", ""]
     rows = {}
-    for n in a.d_over_dx:
-        for paddle in a.paddles:
-            rows[(paddle, n)] = bichromatic(paddle, n)
-            print("\n".join(bichromatic_table({(paddle, n): rows[(paddle, n)]})[2:]), flush=True)
-    lines += bichromatic_table(rows)
+    for kind in a.kinds:
+        for n in a.d_over_dx:
+            for paddle in a.paddles:
+                key = (kind, paddle, n)
+                rows[key] = bichromatic(paddle, n, kind)
+                print("\n".join(bichromatic_table({key: rows[key]})[2:]), flush=True)
+    if a.kinds:
+        lines += bichromatic_table(rows)
     if a.irregular:
         lines += ["", "## JONSWAP, first and second order", ""]
         for n in a.d_over_dx:

@@ -69,6 +69,28 @@ def test_irregular_incident_sea_redraws_its_phases_per_episode():
     assert R_awas > R_0
 
 
+def test_second_order_incident_sea_follows_its_phases():
+    """``incident_order=2``: the far paddle generates the irregular sea to second order, and
+    its second-order motion is recomputed with every episode's phases (the pairs' terms
+    move with phi_a +- phi_b); only irregular incident seas take it."""
+    env = gym.make("sph_gym/WaveAbsorb-v0", disturbance="paddle", incident_motion="jonswap",
+                   incident_height=0.02, incident_period=1.2, episode_seconds=1.0,
+                   incident_order=2)
+    u = env.unwrapped
+    far = u.scene.planes[u.sim.plane_index("far paddle")].motion
+    assert far.order == 2 and far.second_order == "both"
+    env.reset(seed=0)
+    x2_a = far.x2.copy()
+    env.reset(seed=1)
+    assert not np.allclose(far.x2, x2_a)
+    env.reset(seed=0)
+    assert np.allclose(far.x2, x2_a, rtol=1e-12, atol=0)
+    _, r, *_ = env.step(np.zeros(env.action_space.shape, dtype=np.float32))
+    assert np.isfinite(r)
+    with pytest.raises(ValueError, match="incident_order"):
+        gym.make("sph_gym/WaveAbsorb-v0", disturbance="paddle", incident_order=2)
+
+
 def test_awas_makes_the_wavemachine_target_like_the_biesel_sine():
     """On WaveMachine-v0 the AWAS's target is the Biesel sine; with the far absorbing zone
     there is little to absorb, so the returns agree within 8 %: seed 0 -44.5 vs -47.1 (AWAS

@@ -157,7 +157,9 @@ class WaveAbsorbEnv(FlumeEnv):
       ``incident_motion`` picks the far paddle's motion: "sine" (default), "second_order"
       (second-order regular waves), or an irregular sea, "jonswap" / "pierson_moskowitz",
       with Hm0 = ``incident_height`` and Tp = ``incident_period``, its phases drawn from
-      ``self.np_random`` at every reset (E_0 = rho g Hm0^2 / 16 * length).
+      ``self.np_random`` at every reset (E_0 = rho g Hm0^2 / 16 * length); with
+      ``incident_order=2`` that sea is generated to second order (``wavegen.Spectral``: the
+      pairs' sub- and superharmonic paddle motion, recomputed for each draw of phases).
     ``reset(options={"mode": n, "amplitude": a, "centre": x})`` fixes the draw: ``amplitude``
     in metres, or ``relative_amplitude`` as a fraction of the depth (the units of
     ``amplitude_range``), at most 0.15 depth; ``centre`` in metres.
@@ -214,15 +216,25 @@ class WaveAbsorbEnv(FlumeEnv):
     def __init__(self, render_mode=None, *, disturbance="slosh", amplitude_range=(0.03, 0.08),
                  depth=0.3, length=None, incident_height=None, incident_period=None,
                  incident_motion="sine", reward="surface", modes=(1, 2, 3), hump_start="rising",
-                 incident_absorption=False, reflection_window="period", **kwargs):
+                 incident_absorption=False, reflection_window="period", incident_order=1,
+                 **kwargs):
         # what made this env, so that its linear twin (sph_gym.bound) can be built alike
         self.init_kwargs = dict(render_mode=render_mode, disturbance=disturbance,
                                 amplitude_range=amplitude_range, depth=depth, length=length,
                                 incident_height=incident_height, incident_period=incident_period,
                                 incident_motion=incident_motion, reward=reward, modes=modes,
                                 hump_start=hump_start, incident_absorption=incident_absorption,
-                                reflection_window=reflection_window, **kwargs)
+                                reflection_window=reflection_window,
+                                incident_order=incident_order, **kwargs)
         check_choice("reflection_window", reflection_window, REFLECTION_WINDOWS)
+        check_choice("incident_order", incident_order, (1, 2))
+        if incident_order == 2 and not (disturbance == "paddle" and incident_motion in
+                                        ("jonswap", "pierson_moskowitz")):
+            raise ValueError("incident_order=2 applies to an irregular incident sea "
+                             "(disturbance='paddle', incident_motion 'jonswap' or "
+                             f"'pierson_moskowitz'), got disturbance={disturbance!r}, "
+                             f"incident_motion={incident_motion!r} (regular second-order "
+                             "waves: incident_motion='second_order')")
         if not isinstance(incident_absorption, bool):
             raise ValueError(f"incident_absorption must be True or False, got {incident_absorption!r}")
         if (incident_absorption or reflection_window != "period") and disturbance != "paddle":
@@ -298,12 +310,16 @@ class WaveAbsorbEnv(FlumeEnv):
                 key = "hs" if incident_motion in ("jonswap", "pierson_moskowitz") else "height"
                 tkey = "tp" if key == "hs" else "period"
                 far = {"motion": incident_motion, key: Hi, tkey: Ti, "absorption": True}
+                if incident_order == 2:
+                    far["order"] = 2
             elif incident_motion == "sine":
                 far = (theory.stroke_for_height("piston", Hi, Ti, depth), Ti)
             elif incident_motion == "second_order":
                 far = {"motion": "second_order", "height": Hi, "period": Ti}
             else:          # Hs and Tp; the phases are drawn again at every reset
                 far = {"motion": incident_motion, "hs": Hi, "tp": Ti}
+                if incident_order == 2:
+                    far["order"] = 2
             l_min = 1.5 * theory.wavelength(Ti, depth)
             if incident_absorption:
                 # a whole number of dx: the start lattice then fills the tank up to the far
