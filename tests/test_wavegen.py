@@ -229,6 +229,10 @@ def test_spectral_second_order_bookkeeping():
         wavegen.irregular(order=2, second_order="difference")
     with pytest.raises(ValueError, match="order"):
         wavegen.focused(order=3)
+    # a focused group to second order keeps its linear focus and gains the pairs' motion
+    foc = wavegen.focused(amplitude=0.02, focus_t=10.0, n_components=30, order=2)
+    assert float(foc.eta(2.0, 10.0)) == pytest.approx(0.02, rel=1e-12)
+    assert len(foc.x2) > 0 and np.max(np.abs(foc.x2)) > 0
 
 
 # ------------------------------------------------------------------ signals
