@@ -100,8 +100,10 @@ class Spectral(PaddleSignal):
     evanescent modes for ``method="full"``): the superharmonic (w_a + w_b) part that cancels
     the spurious free waves at the sum frequencies and, with ``second_order="both"`` (the
     default), the subharmonic (w_a - w_b) part that cancels the spurious free long waves
-    (``"sum"``: the superharmonics only). It ramps in with the ramp squared. The linear
-    target (``eta_target``, ``eta``) is unchanged: the bound waves ride on it."""
+    (``"sum"``: the superharmonics only). It ramps in with the ramp squared. ``eta_target``
+    (what an absorber compares the face's elevation with) then adds the bound waves of the
+    corrected pairs (``theory.second_order_bound_elevation``), as ``SecondOrder``'s adds the
+    bound harmonic; ``eta`` (the target sea along the flume) stays linear."""
     frequencies: np.ndarray
     amplitudes: np.ndarray
     phases: np.ndarray
@@ -145,13 +147,15 @@ class Spectral(PaddleSignal):
         kd = np.array([theory.wavenumber(1.0 / fi, self.depth, self.g) * self.depth for fi in f])
         self.k = kd / self.depth
         self.x_amp = a / np.array([wm.transfer(q) for q in kd])
-        self._transfer = None
-        self.omega2, self.x2 = np.zeros(0), np.zeros(0, complex)
+        self._transfer = self._bound = None
+        self.omega2, self.x2, self.eta2 = np.zeros(0), np.zeros(0, complex), np.zeros(0, complex)
         if self.order == 2:
             kinds = ("sum", "difference") if self.second_order == "both" else ("sum",)
             self._transfer = {kind: theory.second_order_transfer(
                 self.paddle, f, self.depth, kind, self.method, self.n_evanescent, self.g)[0]
                 for kind in kinds}
+            self._bound = {kind: theory.second_order_bound_elevation(f, self.depth, kind, self.g)
+                           for kind in kinds}
             self._second_order_terms()
         df = np.min(np.diff(np.sort(f))) if len(f) > 1 else f[0]
         span = min(1.0 / df, 600.0) + self.ramp + self.start     # one repeat (or 10 min)
@@ -160,22 +164,30 @@ class Spectral(PaddleSignal):
         self._setup(self.paddle, self.depth, self.ramp, self.start, span)
 
     def _second_order_terms(self):
-        """The second-order paddle motion X2(t) = Re sum_m x2_m e^{i omega2_m t} from the
-        transfer matrices and the current phases, the pairs of one frequency merged."""
+        """The second-order paddle motion X2(t) = Re sum_m x2_m e^{i omega2_m t} and the bound
+        elevation at the paddle Re sum_m eta2_m e^{i omega2_m t} from the transfer matrices and
+        the current phases, the pairs of one frequency merged."""
         xh = -1j * self.x_amp * np.exp(1j * self.phases)     # X_i = Re(xh_i e^{i w_i t})
+        ah = self.amplitudes * np.exp(1j * self.phases)       # eta_i = Re(ah_i e^{i w_i t})
         w = self.omega
+        # every ordered pair: 1/2 of each for the sum (a != b twice, a = b the self term's
+        # 1/2), w_a > w_b only for the difference (the matrices are 0 elsewhere)
         W = [(w[:, None] + w[None, :]).ravel()]
         C = [(0.5 * self._transfer["sum"] * np.outer(xh, xh)).ravel()]
+        E = [(0.5 * self._bound["sum"] * np.outer(ah, ah)).ravel()]
         if "difference" in self._transfer:
             W.append((w[:, None] - w[None, :]).ravel())
             C.append((self._transfer["difference"] * np.outer(xh, np.conj(xh))).ravel())
-        W, C = np.concatenate(W), np.concatenate(C)
-        keep = W > 0                                          # the transfer is 0 elsewhere
-        W, C = W[keep], C[keep]
+            E.append((self._bound["difference"] * np.outer(ah, np.conj(ah))).ravel())
+        W, C, E = np.concatenate(W), np.concatenate(C), np.concatenate(E)
+        keep = W > 0
+        W, C, E = W[keep], C[keep], E[keep]
         key = np.round(W / (1e-9 * w.max())).astype(np.int64)
         uniq, inv = np.unique(key, return_inverse=True)
         self.x2 = np.zeros(len(uniq), complex)
         np.add.at(self.x2, inv, C)
+        self.eta2 = np.zeros(len(uniq), complex)
+        np.add.at(self.eta2, inv, E)
         self.omega2 = np.zeros(len(uniq))
         np.maximum.at(self.omega2, inv, W)
 
@@ -233,10 +245,17 @@ class Spectral(PaddleSignal):
         return X, V, A
 
     def eta_target(self, t):
+        """The far-field elevation at the paddle: the components', ramped, and to second
+        order the bound waves of the corrected pairs, with the ramp squared."""
         t = t - self.start
         if t <= 0:
             return 0.0
-        return smooth_ramp(t, self.ramp)[0] * float(np.cos(self.omega * t + self.phases) @ self.amplitudes)
+        r = smooth_ramp(t, self.ramp)[0]
+        out = r * float(np.cos(self.omega * t + self.phases) @ self.amplitudes)
+        if len(self.eta2):
+            arg = self.omega2 * t
+            out += r * r * float(np.cos(arg) @ self.eta2.real - np.sin(arg) @ self.eta2.imag)
+        return out
 
     def eta(self, x, t):
         """The linear elevation (m) at distance x (m) from the paddle and times t (s): the

@@ -197,7 +197,7 @@ def test_pair_transfer_is_symmetric_and_continuous():
 def test_spectral_second_order_of_one_component_is_second_order_regular():
     """One component generated to second order (superharmonics) is the regular
     ``SecondOrder`` signal (30 against its 100 evanescent modes: within 0.5 %), phase and
-    ramp included; the first order is untouched."""
+    ramp included, and so is the absorber's target (the bound harmonic)."""
     H, T, d = 0.04, 1.5, 0.3
     reg = wavegen.SecondOrder(H, T, depth=d)
     one = wavegen.Spectral(np.array([1.0 / T]), np.array([H / 2]), np.zeros(1), depth=d,
@@ -207,7 +207,9 @@ def test_spectral_second_order_of_one_component_is_second_order_regular():
         x2_reg = reg.swl(t)[0] - lin.swl(t)[0]
         x2_one = one.swl(t)[0] - lin.swl(t)[0]
         assert x2_one == pytest.approx(x2_reg, rel=5e-3, abs=5e-3 * abs(reg.x2))
-    assert one.eta_target(2.0) == lin.eta_target(2.0)
+        # the absorber's target: the component and its bound harmonic, as SecondOrder's
+        assert one.eta_target(t) == pytest.approx(reg.eta_target(t), rel=1e-9, abs=1e-12)
+    assert lin.eta_target(2.0) != one.eta_target(2.0)
 
 
 def test_spectral_second_order_bookkeeping():
