@@ -263,9 +263,9 @@ def second_order_paddle(paddle, height, period, depth, method="full", n_evanesce
     the piston's A2 is 24 % larger than without them, and a flap's changes sign and phase
     (its progressive-mode value predicts a tenth of the free harmonic SPH and the full theory
     show). The series converges as ~1/n (the modes' velocities are singular where the paddle
-    meets the surface): 100 modes, the default, are within 0.12 / 0.31 % of the extrapolated
-    limit at kd 0.8 (piston / flap; 0.09 / 0.23 % of 400 modes; an independent review's figures,
-    ad hoc). ``"progressive"``:
+    meets the surface): 100 modes alone are 0.12 / 0.31 % from the limit at kd 0.8 (piston /
+    flap), so the 1/n is extrapolated away from n and n // 2 modes (``_pair_transfer``): with
+    the default 100, within 1e-5 / 3e-5 of 400 modes' value. ``"progressive"``:
     the progressive first-order wave only (Madsen's forcing); ``"depth_mean"``: that forcing
     projected on a uniform profile (the depth-integrated flux), for a piston Madsen's (1971)
     closed form A2 = H^2/(32 d) (3 cosh kd / sinh^3 kd - 2/m1), m1 = H/S."""
@@ -383,19 +383,45 @@ def second_order_transfer(paddle, frequencies, depth, kind="sum", method="full",
     surface condition, and the paddle condition u2 = f dX2/dt - X1 f du1/dx + X1 f' w1 less
     the bound potentials' u is projected on the free progressive mode at the pair's frequency
     (Schaffer 1996's construction; ``method`` as in ``second_order_paddle``, with
-    ``n_evanescent`` modes for "full": 30 by default, as the N^2 pairs cost N^2 (1 + n)^2).
+    ``n_evanescent`` modes for "full": 30 by default, as the N^2 pairs cost N^2 (1 + n)^2;
+    the series' 1/n truncation error extrapolated away, ``_pair_transfer``). ``F`` is the
+    progressive mode's free wave whichever ``method`` sized ``T`` (for "depth_mean", the
+    "progressive" method's F, as ``free_second_harmonic_amplitude``).
 
     Returns (T, F) (N, N) complex: T as above (m per m^2; 0 where the pair has no frequency,
     the difference of a component with itself or with a higher one), F the free wave's
     elevation Re(F_ab Xh_a Xh_b e^{i(Wt - k_W x)}) (1/m) first-order generation radiates
     (the same factor convention)."""
     T, F, _ = _pair_transfer(paddle, frequencies, depth, kind, method, n_evanescent, g)
+    if method == "depth_mean":
+        # "depth_mean" sizes T by a depth-mean projection; the free wave first-order
+        # generation radiates is the progressive mode's amplitude whatever sized T
+        # (as ``free_second_harmonic_amplitude``)
+        _, F, _ = _pair_transfer(paddle, frequencies, depth, kind, "progressive", n_evanescent, g)
     return T, F
 
 
 def _pair_transfer(paddle, frequencies, depth, kind, method, n_evanescent, g):
     """``second_order_transfer``'s (T, F) and E (N, N): the free wave's elevation per unit
-    paddle motion at the pair's frequency (Re(E X2h e^{i(Wt - k_W x)}) for X2 = Re(X2h e^{iWt}))."""
+    paddle motion at the pair's frequency (Re(E X2h e^{i(Wt - k_W x)}) for X2 = Re(X2h e^{iWt})).
+
+    For ``method="full"`` the evanescent series' truncation error, ~c / n (the modes'
+    velocities are singular where the paddle meets the surface), is extrapolated away from n
+    and n // 2 modes (Richardson: X = (n X_n - m X_m) / (n - m)), for 1.25 times the cost of
+    n modes: at n = 30 a sum pair at 2.5 + 2.9 Hz in 0.3 m is within ~1 % of the limit
+    against 28 % off with 30 modes alone, a pair at 0.6 + 0.75 Hz within 3e-4 against 4e-3
+    (docs/physics.md, "Second order for many components")."""
+    if method == "full" and n_evanescent >= 2:
+        m = n_evanescent // 2
+        T, F, E = _pair_transfer_modes(paddle, frequencies, depth, kind, method, n_evanescent, g)
+        Tm, Fm, _ = _pair_transfer_modes(paddle, frequencies, depth, kind, method, m, g)
+        n = n_evanescent
+        return (n * T - m * Tm) / (n - m), (n * F - m * Fm) / (n - m), E
+    return _pair_transfer_modes(paddle, frequencies, depth, kind, method, n_evanescent, g)
+
+
+def _pair_transfer_modes(paddle, frequencies, depth, kind, method, n_evanescent, g):
+    """``_pair_transfer`` with ``n_evanescent`` modes as they are (no extrapolation)."""
     import numpy as np
     if kind not in SECOND_ORDER_KINDS:
         raise ValueError(f"kind must be one of {SECOND_ORDER_KINDS}, got {kind!r}")

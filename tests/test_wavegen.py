@@ -194,6 +194,24 @@ def test_pair_transfer_is_symmetric_and_continuous():
         theory.second_order_transfer("piston", [0.6], d, "super")
 
 
+def test_pair_free_wave_does_not_depend_on_the_method_sizing_the_correction():
+    """F, the free wave first-order generation radiates, is the progressive mode's amplitude
+    whichever method sizes T: "depth_mean" (Madsen's depth-mean estimate of the correction)
+    gives the "progressive" method's F for every pair, and its self term is the regular
+    ``free_second_harmonic_amplitude`` (a depth-mean projection of the free wave read 7.4
+    times it for a piston at 1 Hz in 0.3 m)."""
+    d, fr = 0.3, [0.6, 0.8, 1.0]
+    for kind in ("sum", "difference"):
+        _, Fm = theory.second_order_transfer("piston", fr, d, kind, method="depth_mean")
+        _, Fp = theory.second_order_transfer("piston", fr, d, kind, method="progressive")
+        assert np.allclose(Fm, Fp, rtol=1e-12, atol=0)
+    H = 0.02
+    _, F = theory.second_order_transfer("piston", [1.0], d, "sum", method="depth_mean")
+    x1 = theory.stroke_for_height("piston", H, 1.0, d) / 2
+    free = theory.free_second_harmonic_amplitude("piston", H, 1.0, d, method="depth_mean")
+    assert abs(0.5 * F[0, 0] * x1 * x1) == pytest.approx(abs(free), rel=1e-6)
+
+
 def test_spectral_second_order_of_one_component_is_second_order_regular():
     """One component generated to second order (superharmonics) is the regular
     ``SecondOrder`` signal (30 against its 100 evanescent modes: within 0.5 %), phase and
