@@ -20,7 +20,9 @@ preset (``shifting 0.1 at d/10``, with the Riemann dissipation ``Riemann dissipa
 bands unshifted, ``walls unshifted: ...``, and at the accurate preset ``d/30 accurate, s 1,
 walls unshifted``; the "waves" preset, ``waves preset``, and shifting 1 with the walls' bands
 unshifted and alpha 0, ``walls none, alpha 0``); candidates for an accurate preset with
-shifting at d/20 (``accurate candidate ...``, session 27). Prints one line per run and writes
+shifting at d/20 (``accurate candidate ...``, session 27); the irregular sea's short components
+as small regular waves from 1 d out (``short waves d/10: ...``, ``short waves d/20: ...``,
+session 36). Prints one line per run and writes
 wave_decay.{csv,md}.
 """
 import argparse
@@ -136,6 +138,19 @@ def runs(quick):
                  {"motion": "second_order"}),
                 ("kd 1.37 control: H=0.03 d", "piston", 1.0, d / 10, new_fast,
                  {"height_over_depth": 0.03})]
+        # session 36: the irregular sea's short components as regular waves (the JONSWAP
+        # sea of validation.irregular_generation has fp 1 Hz: 0.87 s is the peak band's
+        # centre, 0.65 / 0.55 / 0.45 s are 1.5 / 1.8 / 2.2 fp), small (H 0.02 d) and from
+        # 1 d out over 4 wavelengths, at the waves preset (the Hm0 row's) at d/10 and d/20,
+        # with a narrower probe (the 2 dx hat reads a 10 dx wave 11 % low) and a larger wave
+        short = {"x0_depths": 1.0, "n_wavelengths": 4.0, "height_over_depth": 0.02}
+        for n in (10, 20):
+            out += [(f"short waves d/{n}: T {T}", "piston", T, d / n, waves, short)
+                    for T in (0.87, 0.65, 0.55, 0.45)]
+            out += [(f"short waves d/{n}: T 0.55, probe half-width 1 dx", "piston", 0.55, d / n,
+                     waves, dict(short, probe_half_width=d / n)),
+                    (f"short waves d/{n}: T 0.55, H 0.05 d", "piston", 0.55, d / n, waves,
+                     dict(short, height_over_depth=0.05))]
     return out
 
 
@@ -162,11 +177,14 @@ def main(argv=None):
                "n": r["n"], "wall_s": r["wall_s"], "wall_per_sim_s": r["wall_per_sim_s"],
                "motion": extra.get("motion", "sine"),
                "height_over_depth": extra.get("height_over_depth", 0.1),
+               "x0_depths": extra.get("x0_depths", 3.0),
+               "n_wavelengths": extra.get("n_wavelengths", 8.0),
                "H_mm": " ".join(f"{1e3 * h:.2f}" for h in r["H"])}
         rows.append(row)
         print(f"{name:28s} {paddle:6s} T={T:.1f} s d/{row['d_over_dx']}: "
               f"{100 * r['decay_per_wavelength']:5.2f} % per wavelength, "
-              f"{100 * r['loss_over']:5.1f} % over 8, at 3 d {100 * r['first_vs_biesel']:+5.1f} % vs Biesel "
+              f"{100 * r['loss_over']:5.1f} % over {row['n_wavelengths']:g}, at {row['x0_depths']:g} d "
+              f"{100 * r['first_vs_biesel']:+5.1f} % vs Biesel "
               f"({r['n']} particles, {r['wall_per_sim_s']:.2f} wall s per sim s)", flush=True)
     if not rows:
         return
@@ -180,13 +198,15 @@ def main(argv=None):
         only = ((" --only " + " ".join(f'"{o}"' for o in a.only)) if a.only else "") + (
             f" --name {a.name}" if a.name else "")
         f.write(f"Command: `python benchmarks/wave_decay.py{' --quick' if a.quick else ''}{only}` "
-                f"({time.perf_counter() - t_all:.0f} s). d = 0.3 m, H = 0.1 d, probes every half "
-                f"wavelength from 3 d out to 8 wavelengths beyond.\n\n")
-        f.write("| run | paddle | T (s) | kd | d/dx | height lost per wavelength | over 8 wavelengths | H at 3 d vs Biesel | particles | wall s / sim s |\n")
-        f.write("|---|---|---|---|---|---|---|---|---|---|\n")
+                f"({time.perf_counter() - t_all:.0f} s). d = 0.3 m, probes every half "
+                f"wavelength from x0 out to the span beyond (H = 0.1 d, x0 = 3 d, 8 wavelengths "
+                f"unless the columns say otherwise).\n\n")
+        f.write("| run | paddle | T (s) | kd | d/dx | H / d | x0 (d) | height lost per wavelength | over the span (wavelengths) | H at x0 vs Biesel | particles | wall s / sim s |\n")
+        f.write("|---|---|---|---|---|---|---|---|---|---|---|---|\n")
         for r in rows:
             f.write(f"| {r['run']} | {r['paddle']} | {r['period_s']} | {r['kd']} | {r['d_over_dx']} | "
-                    f"{100 * r['decay_per_wavelength']:.2f} % | {100 * r['loss_over_8_wavelengths']:.1f} % | "
+                    f"{r['height_over_depth']:g} | {r['x0_depths']:g} | "
+                    f"{100 * r['decay_per_wavelength']:.2f} % | {100 * r['loss_over_8_wavelengths']:.1f} % ({r['n_wavelengths']:g}) | "
                     f"{100 * r['first_vs_biesel']:+.1f} % | {r['n']} | {r['wall_per_sim_s']:.2f} |\n")
 
 

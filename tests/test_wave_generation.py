@@ -146,6 +146,31 @@ def test_irregular_sea_keeps_its_peak_period_and_spectrum():
     assert dist(theory.jonswap(f[band], 0.04, 1.0, 3.3)) < 0.5 * dist(theory.pierson_moskowitz(f[band], 0.04, 1.0))
 
 
+def test_irregular_sea_the_resolution_carries_arrives_with_its_height():
+    """Issue 14's irregular row: Hm0 and Tp at a gauge 3 depths out within 5 % of the target
+    over 100 peak periods, for a sea whose components the resolution carries -- JONSWAP Hs
+    0.04 m, Tp 1.5 s (kp d 0.8) in 0.3 m at d/10 (the fast preset): its spectrum up to 1.7 fp
+    has k H <= 0.5 (H = 3 dx), where short regular waves arrive whole (docs/results.md,
+    "Which irregular seas a resolution carries"). Measured Hm0 -3.6 %, Tp -1.7 %, shape
+    0.028; d/20 with the waves preset -2.9 % (benchmarks/irregular_seas.py). (The Tp 1 s sea
+    of the test above is not carried: its components above ~1.1 fp have k H > 0.5 at d/10.)"""
+    tp = 1.5
+    r = validation.irregular_generation(dx=0.03, scheme=FAST, tp=tp, hs=0.04)
+    assert abs(r["hm0_error"]) < 0.05
+    assert abs(r["tp_error"]) < 0.05
+    assert r["shape_error"] < 0.1
+    # every band up to 2 fp keeps most of its energy (0.98 / 0.95 / 0.93 / 0.88 / 0.89)
+    edges = np.asarray(r["band_edges"])
+    assert np.all(r["band_ratios"][edges[1:] <= 2.0] > 0.8)
+    f, S = r["f"], r["S"]
+    band = (f >= 0.7 / tp) & (f <= 1.6 / tp)
+
+    def dist(ref):
+        return np.abs(S[band] / S[band].sum() - ref / ref.sum()).sum()
+    assert dist(theory.jonswap(f[band], 0.04, tp, 3.3)) < 0.5 * dist(
+        theory.pierson_moskowitz(f[band], 0.04, tp))
+
+
 def test_focused_group_focuses_at_the_fast_preset():
     """The same group at d/10 (CI's resolution): place within Lp/10, time within 0.1 Tp and
     the crest within 10 % of linear theory, as the issue asks (measured -0.062 m, +0.023 s,
