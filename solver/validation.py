@@ -779,6 +779,14 @@ def second_order_bichromatic(paddle="piston", second_order=True, f1=0.6, f2=0.75
 IRREGULAR_BANDS = (0.5, 0.7, 1.0, 1.3, 1.6, 2.0, 3.0)
 
 
+def irregular_window(signal, xg, tp, depth):
+    """(t_on, dt) of ``irregular_generation``'s record at a gauge ``xg`` m out: it starts when
+    the slowest component has arrived (the ramp, its group's travel at the highest frequency,
+    and one peak period) and samples at 8 times the highest frequency."""
+    f_hi = float(signal.frequencies[-1])
+    return signal.ramp + xg / theory.group_velocity(1.0 / f_hi, depth) + tp, 1.0 / (8 * f_hi)
+
+
 def irregular_generation(spectrum="jonswap", hs=0.04, tp=1.0, gamma=3.3, paddle="piston",
                          depth=0.3, dx=None, scheme=None, n_peak_periods=100, gauge_depths=3.0,
                          n_components=200, seed=0, f_range=None, order=1):
@@ -790,7 +798,10 @@ def irregular_generation(spectrum="jonswap", hs=0.04, tp=1.0, gamma=3.3, paddle=
     measured spectrum against the target sea's: the components' linear elevation at the gauge
     put through the same Welch estimate, so both spectra carry the same smoothing.
 
-    Returns ``hm0``, ``tp`` (measured), ``hm0_error``, ``tp_error`` (relative),
+    Returns ``hm0``, ``tp`` (measured), ``hm0_error``, ``tp_error`` (relative to Hs and Tp),
+    ``hm0_gauge_error``, ``tp_gauge_error`` (relative to the target sea's record at the
+    gauge through the same estimate: a 100 Tp record of one realisation reads Hs within
+    about +-3 % and Tp ~1.7 % low by itself, so these are the generation's own errors),
     ``shape_error`` (the L1 distance of S and S_target, each normalised to unit energy over
     0.7-1.6 fp: 0 for the same shape, 2 for disjoint ones), ``band_edges`` (in units of fp,
     ``IRREGULAR_BANDS``) and ``band_ratios`` (the measured energy over the target's in each
@@ -810,9 +821,7 @@ def irregular_generation(spectrum="jonswap", hs=0.04, tp=1.0, gamma=3.3, paddle=
                              f_range=f_range, order=order, **extra)
     signal = sc.meta["signal"]
     sim, t0, n0 = _start(sc)
-    f_hi = float(signal.frequencies[-1])
-    t_on = signal.ramp + xg / theory.group_velocity(1.0 / f_hi, depth) + tp
-    dt_s = 1.0 / (8 * f_hi)
+    t_on, dt_s = irregular_window(signal, xg, tp, depth)
     gauges = GaugeArray([xg])
     t, eta = _record(sim, gauges, t_on + n_peak_periods * tp, dt_s)
     m = t >= t_on - 1e-9
@@ -825,12 +834,15 @@ def irregular_generation(spectrum="jonswap", hs=0.04, tp=1.0, gamma=3.3, paddle=
     # the band (0 for the same shape, 2 for disjoint ones)
     shape = float(np.sum(np.abs(S[band] / np.sum(S[band]) - S_t[band] / np.sum(S_t[band]))))
     hm0_err = st["hm0"] / hs - 1.0
+    st_t = spectral_stats(f, S_t)
     bands = band_energy_ratios(f, S, S_t, np.asarray(IRREGULAR_BANDS) / tp)
     return {"hm0": st["hm0"], "tp": st["tp_weighted"], "hm0_error": hm0_err,
-            "tp_error": st["tp_weighted"] / tp - 1.0, "shape_error": shape,
+            "tp_error": st["tp_weighted"] / tp - 1.0,
+            "hm0_gauge_error": st["hm0"] / st_t["hm0"] - 1.0,
+            "tp_gauge_error": st["tp_weighted"] / st_t["tp_weighted"] - 1.0, "shape_error": shape,
             "band_edges": IRREGULAR_BANDS, "band_ratios": bands, "f": f, "S": S,
             "S_target": S_t, "hs": hs, "tp_target": tp, "hm0_components": signal.hm0,
-            "hm0_target_at_gauge": spectral_stats(f, S_t)["hm0"], "error": hm0_err,
+            "hm0_target_at_gauge": st_t["hm0"], "error": hm0_err,
             "value": st["hm0"], "reference": hs, "t": t, "eta": eta, **_cost(sim, t0, n0)}
 
 

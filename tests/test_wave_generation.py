@@ -117,9 +117,10 @@ def test_bichromatic_second_order_suppresses_the_free_difference_wave():
 
 
 def test_irregular_sea_keeps_its_peak_period_and_spectrum():
-    """JONSWAP (Hs 0.04 m, Tp 1 s, gamma 3.3) over 100 peak periods, gauge at 3 depths.
-    Tp (S^4-weighted peak) within 5 % (measured -1.0 %). Hm0 at d/10 is 11.9 % low (-9.0 % at
-    d/20): the energy split by band (docs/results.md, "Where the irregular sea's height goes")
+    """JONSWAP (Hs 0.04 m, Tp 1 s, gamma 3.3) over 100 peak periods, gauge at 3 depths: a sea
+    the resolution does not carry (the next test has one it does). Tp (S^4-weighted peak)
+    within 5 % (measured -1.1 %). Hm0 at d/10 is 11.6 % low (-8.4 % at d/20 with the waves
+    preset): the energy split by band (docs/results.md, "Where the irregular sea's height goes")
     puts 9 of its 22 points of lost energy in the peak band (0.7-1.3 fp keeps 0.86-0.92: a
     regular wave's loss over a long record) and 13 above 1.3 fp (the short components keep
     0.1-0.6 of theirs: the kernel against their wavelength) -- the speed-against-error
@@ -147,17 +148,20 @@ def test_irregular_sea_keeps_its_peak_period_and_spectrum():
 
 
 def test_irregular_sea_the_resolution_carries_arrives_with_its_height():
-    """Issue 14's irregular row: Hm0 and Tp at a gauge 3 depths out within 5 % of the target
-    over 100 peak periods, for a sea whose components the resolution carries -- JONSWAP Hs
-    0.04 m, Tp 1.5 s (kp d 0.8) in 0.3 m at d/10 (the fast preset): its spectrum up to 1.7 fp
-    has k H <= 0.5 (H = 3 dx), where short regular waves arrive whole (docs/results.md,
-    "Which irregular seas a resolution carries"). Measured Hm0 -3.6 %, Tp -1.7 %, shape
-    0.028; d/20 with the waves preset -2.9 % (benchmarks/irregular_seas.py). (The Tp 1 s sea
-    of the test above is not carried: its components above ~1.1 fp have k H > 0.5 at d/10.)"""
+    """Issue 14's irregular row: Hm0 and Tp at a gauge 3 depths out (0.38 Lp) within 5 % of
+    the target over 100 peak periods, for a sea whose components the resolution carries --
+    JONSWAP Hs 0.04 m, Tp 1.5 s (kp d 0.8) in 0.3 m at d/10 (the fast preset): its spectrum up
+    to 1.7 fp has k H <= 0.5 (H = 3 dx), where short regular waves arrive whole (docs/results.md,
+    "Which irregular seas a resolution carries"). Against the target's own record at the gauge
+    (the same realisation through the same estimate) Hm0 is -3.6 % and Tp -0.1 % (over 30 seeds
+    the benchmark's mean and range are in that section); against Hs and Tp this seed reads
+    -3.6 % and -1.7 % (its record reads Hs within 0.02 % by itself; other seeds' records read
+    Hs +-3 %, so a seed's Hm0 against Hs scatters by that much more). (The Tp 1 s sea of the
+    test above is not carried: 37 % of its energy lies above k H = 0.5 at d/10.)"""
     tp = 1.5
     r = validation.irregular_generation(dx=0.03, scheme=FAST, tp=tp, hs=0.04)
-    assert abs(r["hm0_error"]) < 0.05
-    assert abs(r["tp_error"]) < 0.05
+    assert abs(r["hm0_gauge_error"]) < 0.05 and abs(r["tp_gauge_error"]) < 0.05
+    assert abs(r["hm0_error"]) < 0.05 and abs(r["tp_error"]) < 0.05
     assert r["shape_error"] < 0.1
     # every band up to 2 fp keeps most of its energy (0.98 / 0.95 / 0.93 / 0.88 / 0.89)
     edges = np.asarray(r["band_edges"])
