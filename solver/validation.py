@@ -800,8 +800,9 @@ def irregular_generation(spectrum="jonswap", hs=0.04, tp=1.0, gamma=3.3, paddle=
 
     Returns ``hm0``, ``tp`` (measured), ``hm0_error``, ``tp_error`` (relative to Hs and Tp),
     ``hm0_gauge_error``, ``tp_gauge_error`` (relative to the target sea's record at the
-    gauge through the same estimate: a 100 Tp record of one realisation reads Hs within
-    about +-3 % and Tp ~1.7 % low by itself, so these are the generation's own errors),
+    gauge through the same estimate: a 100 Tp record of one realisation of a JONSWAP sea
+    reads Hs within about +-5 % (sd 2.3 % over 30 seeds) and Tp ~1.6 % low by itself, so
+    these are the generation's own errors),
     ``shape_error`` (the L1 distance of S and S_target, each normalised to unit energy over
     0.7-1.6 fp: 0 for the same shape, 2 for disjoint ones), ``band_edges`` (in units of fp,
     ``IRREGULAR_BANDS``) and ``band_ratios`` (the measured energy over the target's in each

@@ -46,13 +46,14 @@ def test_first_order_generation_radiates_the_predicted_free_harmonic(second_orde
 
 
 def test_second_order_generation_suppresses_the_free_harmonic(second_order_runs):
-    """The second-order paddle motion sized by the full theory removes most of the free
-    harmonic: 79.7 % at d/10 (80 +- 2 % over five runs whose corrections differ by 0.1-0.2 %,
-    the least 77 %: the free harmonic left, ~0.5 mm, scatters by ~0.1 mm; 88 % at d/20, 86 +- 3
-    % over three runs, the least 83 %; the issue asks 70 %), against 62.5 % with Madsen's
-    progressive-mode forcing (60 % at this preset in session 20)."""
+    """The second-order paddle motion sized by the full theory removes at least the 70 % of
+    the free harmonic the issue asks: 82 % at d/10 with the series extrapolated (session 36,
+    benchmarks/results/wave_generation_session36.md; 79.7 % before it, 80 +- 2 % over five runs
+    whose corrections differ by 0.1-0.2 %, the least 77 %: the free harmonic left, ~0.5 mm,
+    scatters by ~0.1 mm; 88 % at d/20, 86 +- 3 % over three runs, the least 83 %), against
+    62.5 % with Madsen's progressive-mode forcing (60 % at this preset in session 20)."""
     first, second = second_order_runs
-    assert second["free"] < 0.35 * first["free"]
+    assert second["free"] < 0.30 * first["free"]
     # the bound harmonic is the wave's own and stays
     assert second["bound"] == pytest.approx(first["bound"], rel=0.1)
 
@@ -153,10 +154,10 @@ def test_irregular_sea_the_resolution_carries_arrives_with_its_height():
     JONSWAP Hs 0.04 m, Tp 1.5 s (kp d 0.8) in 0.3 m at d/10 (the fast preset): its spectrum up
     to 1.7 fp has k H <= 0.5 (H = 3 dx), where short regular waves arrive whole (docs/results.md,
     "Which irregular seas a resolution carries"). Against the target's own record at the gauge
-    (the same realisation through the same estimate) Hm0 is -3.6 % and Tp -0.1 % (over 30 seeds
+    (the same realisation through the same estimate) Hm0 is -3.6 % and Tp +0.1 % (over 30 seeds
     the benchmark's mean and range are in that section); against Hs and Tp this seed reads
     -3.6 % and -1.7 % (its record reads Hs within 0.02 % by itself; other seeds' records read
-    Hs +-3 %, so a seed's Hm0 against Hs scatters by that much more). (The Tp 1 s sea of the
+    Hs within +-5 %, sd 2.3 %, so a seed's Hm0 against Hs scatters by that much more). (The Tp 1 s sea of the
     test above is not carried: 37 % of its energy lies above k H = 0.5 at d/10.)"""
     tp = 1.5
     r = validation.irregular_generation(dx=0.03, scheme=FAST, tp=tp, hs=0.04)
@@ -190,7 +191,8 @@ def test_focused_group_focuses_where_and_when_asked():
     """NewWave group (crest 0.02 m, Tp 1 s) focused 1.5 m out at 10 s, at d/20: place
     within a tenth of a peak wavelength, time within 0.1 Tp, crest within 10 % of linear
     theory (the benchmark, gauges over +-0.75 Lp: +0.005 m, +0.006 s, -3.3 %; at d/10 the
-    place and time hold, the crest is 15 % low)."""
+    place and time hold and the crest is 7.2 % low at the fast preset, session 36; 15 % before
+    the delta term's hydrostatic fix)."""
     r = validation.focused_generation(dx=0.015, span_wavelengths=0.5)
     assert abs(r["dx_error"]) < 0.1 * r["wavelength"]
     assert abs(r["dt_error"]) < 0.1
